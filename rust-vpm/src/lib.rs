@@ -1,0 +1,34 @@
+//! # rust-vpm
+//!
+//! A 2D vortex particle method (VPM) with an adaptive fast multipole method, after
+//! Huntley, Jones & Gaitonde, "Vortex Preservation Using a Coupled Eulerian-Lagrangian
+//! Solver", J. Aircraft 56(2), 2019. Module by paper section:
+//!
+//! | module | idea | paper |
+//! |---|---|---|
+//! | [`particles`] | Gaussian particles x, Γ, σ | Eqs. 4–6 |
+//! | [`kernel`] | regularized Biot–Savart kernel, ω̂, ∇²û | Eqs. 5, 6, 9 |
+//! | [`direct`] | direct summation (near field, small problems) | Eq. 9 |
+//! | [`tree`] | adaptive quadtree, Carrier–Greengard–Rokhlin lists | §II.C.3 |
+//! | [`expansions`] | complex multipole/local expansions | Eqs. 16–19, 25 |
+//! | [`fmm`] | the FMM evaluation driver | Eqs. 16–19, 25 |
+//! | [`evaluate`] | public entry point, direct-vs-FMM cost model | Eq. 9 |
+//! | [`vorticity`] | ω̂ and ∇²û at points (short-range Gaussian sums) | Eqs. 4, 8 |
+//! | [`integrate`] | RK4 convection | Eq. 7 |
+//! | [`diffusion`] | particle strength exchange | Eq. 8 |
+//! | [`config`] | scene configuration (TOML) | |
+//! | [`io`] | CSV / NumPy / VTK particle and point files | |
+//! | [`scene`] | initial vortices and pure-Lagrangian runs | |
+
+pub mod direct;
+pub mod error;
+pub mod evaluate;
+pub mod expansions;
+pub mod fmm;
+pub mod kernel;
+pub mod particles;
+pub mod tree;
+
+pub use error::{Result, VpmError};
+pub use evaluate::{induce, induce_self, EvalOptions, Evaluation, Gradient, Induced, Method, MethodUsed, Timings};
+pub use particles::Particles;

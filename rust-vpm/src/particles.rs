@@ -1,0 +1,115 @@
+//! Vortex particles: position x (m), strength Γ (m²/s, counter-clockwise positive) and
+//! core radius σ (m) of the Gaussian blob of Eqs. 4–6. Stored as structure-of-arrays so
+//! the summation kernels stream through contiguous memory.
+
+use crate::error::{Result, VpmError};
+
+/// A set of 2D vortex particles (Eq. 4): ω(x) = Σ Γ_i ζ_σi(x − x_i).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Particles {
+    /// x position (m).
+    pub x: Vec<f64>,
+    /// y position (m).
+    pub y: Vec<f64>,
+    /// Circulation Γ (m²/s), counter-clockwise positive.
+    pub gamma: Vec<f64>,
+    /// Gaussian core radius σ (m), Eq. 5.
+    pub sigma: Vec<f64>,
+}
+
+impl Particles {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// An empty set with room for `n` particles.
+    pub fn with_capacity(n: usize) -> Self {
+        Particles {
+            x: Vec::with_capacity(n),
+            y: Vec::with_capacity(n),
+            gamma: Vec::with_capacity(n),
+            sigma: Vec::with_capacity(n),
+        }
+    }
+
+    /// Build from columns, checking lengths and values.
+    pub fn from_columns(x: Vec<f64>, y: Vec<f64>, gamma: Vec<f64>, sigma: Vec<f64>) -> Result<Self> {
+        let n = x.len();
+        for (what, len) in [("y", y.len()), ("gamma", gamma.len()), ("sigma", sigma.len())] {
+            if len != n {
+                return Err(VpmError::LengthMismatch { what, got: len, expected: n });
+            }
+        }
+        let p = Particles { x, y, gamma, sigma };
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// Append one particle (not validated; call [`Particles::validate`]).
+    pub fn push(&mut self, x: f64, y: f64, gamma: f64, sigma: f64) {
+        self.x.push(x);
+        self.y.push(y);
+        self.gamma.push(gamma);
+        self.sigma.push(sigma);
+    }
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Check that all values are finite and every core is positive, naming the first
+    /// offending particle.
+    pub fn validate(&self) -> Result<()> {
+        for i in 0..self.len() {
+            for (field, value) in [("x", self.x[i]), ("y", self.y[i]), ("gamma", self.gamma[i])] {
+                if !value.is_finite() {
+                    return Err(VpmError::InvalidParticle { index: i, field, value, reason: "not finite" });
+                }
+            }
+            let s = self.sigma[i];
+            if !s.is_finite() || s <= 0.0 {
+                return Err(VpmError::InvalidParticle {
+                    index: i,
+                    field: "sigma",
+                    value: s,
+                    reason: "the core radius must be finite and positive",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Largest core radius σ_max (m); 0 for an empty set.
+    pub fn sigma_max(&self) -> f64 {
+        self.sigma.iter().copied().fold(0.0, f64::max)
+    }
+
+    /// Total circulation Σ Γ_i (m²/s): conserved by convection and by PSE diffusion.
+    pub fn total_circulation(&self) -> f64 {
+        self.gamma.iter().sum()
+    }
+
+    /// Linear impulse I = Σ Γ_i (y_i, −x_i) (m³/s): conserved by an unbounded inviscid flow.
+    pub fn linear_impulse(&self) -> [f64; 2] {
+        let mut ix = 0.0;
+        let mut iy = 0.0;
+        for i in 0..self.len() {
+            ix += self.gamma[i] * self.y[i];
+            iy -= self.gamma[i] * self.x[i];
+        }
+        [ix, iy]
+    }
+
+    /// Angular impulse A = Σ Γ_i |x_i|² (m⁴/s): conserved by inviscid self-induced motion;
+    /// grows by 4νΓ_total per unit time under viscous diffusion.
+    pub fn angular_impulse(&self) -> f64 {
+        (0..self.len()).map(|i| self.gamma[i] * (self.x[i] * self.x[i] + self.y[i] * self.y[i])).sum()
+    }
+}
