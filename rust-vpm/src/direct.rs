@@ -10,7 +10,7 @@ use crate::kernel;
 use rayon::prelude::*;
 
 /// Targets processed together in the vectorised loops.
-pub const LANES: usize = 8;
+pub const LANES: usize = 4;
 
 /// Sources prepared for summation: position and the per-particle factors of Eq. 9,
 /// k = Γ/(2π) and a = 1/(2σ²).

@@ -1,6 +1,247 @@
-//! placeholder: FMM driver (in progress)
-use crate::{EvalOptions, Evaluation, Particles, Result};
-pub fn evaluate(p: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOptions) -> Result<Evaluation> {
-    let o = EvalOptions { method: crate::Method::Direct, ..*opts };
-    crate::induce(p, tx, ty, &o)
+//! The adaptive fast multipole evaluation of û and ∇û (Eqs. 9, 16–19, 25), after
+//! Carrier, Greengard & Rokhlin (1988), with the regularization rule of [`crate::tree`].
+//!
+//! 1. Build the quadtree over sources and targets and its lists (timed as "tree").
+//! 2. Upward pass: P2M at leaves, M2M to parents (Eqs. 16, 18).
+//! 3. Downward pass: every box's local expansion is its parent's (L2L) plus its far V
+//!    pairs (M2L) and far X pairs (P2L).
+//! 4. Leaves: L2P and the W pairs (M2P) for the far field; the direct list — adjacent
+//!    leaves and every pair inside the Gaussian's reach — by the regularized kernel.
+//!    Far pairs too small to pay for their expansion are moved to a cheaper operation
+//!    (P2L, M2P or direct) by the tree's cost choice.
+//!
+//! Each box's expansion is gathered from its children, parent and lists in a fixed
+//! order, so results are bit-identical for any thread count.
+
+use crate::direct::{self, Sources};
+use crate::evaluate::{EvalOptions, Evaluation, Induced, MethodUsed, Timings};
+use crate::expansions::{self as ex, Binomials, M2lScratch};
+use crate::kernel;
+use crate::tree::{InteractionLists, Tree, NONE};
+use crate::{Particles, Result};
+use num_complex::Complex64 as C64;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// A box is split while it holds more than this many points (sources plus targets).
+pub const LEAF_CAPACITY: usize = 64;
+
+/// Parameters of one FMM evaluation, normally derived from the tolerance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FmmParams {
+    /// Expansion order p (terms of Eqs. 16, 25).
+    pub order: usize,
+    /// Pairs closer than this (m) are summed with the regularized kernel.
+    pub r_cut: f64,
+    /// Split boxes holding more points than this.
+    pub leaf_capacity: usize,
+}
+
+impl FmmParams {
+    /// The parameters meeting relative tolerance `tol` for particles of largest core
+    /// `sigma_max`: the order from [`ex::order_for_tolerance`] and the cutoff from
+    /// [`kernel::gaussian_cutoff_radius`].
+    pub fn for_tolerance(tol: f64, gradient: bool, sigma_max: f64) -> Self {
+        FmmParams {
+            order: ex::order_for_tolerance(tol, gradient),
+            r_cut: kernel::gaussian_cutoff_radius(sigma_max, tol, gradient),
+            leaf_capacity: LEAF_CAPACITY,
+        }
+    }
+}
+
+/// Evaluate with the FMM. Inputs are assumed validated by [`crate::induce`].
+pub fn evaluate(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOptions) -> Result<Evaluation> {
+    let params = FmmParams::for_tolerance(opts.tol, opts.gradient, particles.sigma_max());
+    Ok(evaluate_with(particles, tx, ty, opts.gradient, &params))
+}
+
+/// [`evaluate`] with explicit parameters: for calibration, and for tests that show what
+/// happens when the regularization rule is broken (`r_cut = 0`).
+pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bool, params: &FmmParams) -> Evaluation {
+    let t0 = Instant::now();
+    let p = params.order;
+    let tree = Tree::build(&particles.x, &particles.y, tx, ty, params.leaf_capacity.max(1));
+    let lists = tree.interaction_lists(params.r_cut, p);
+    let tree_seconds = t0.elapsed().as_secs_f64();
+
+    let t1 = Instant::now();
+    let gamma: Vec<f64> = tree.src_order.iter().map(|&i| particles.gamma[i as usize]).collect();
+    let src = Sources {
+        x: tree.sx.clone(),
+        y: tree.sy.clone(),
+        k: gamma.iter().map(|g| g * kernel::INV_2PI).collect(),
+        a: tree.src_order.iter().map(|&i| 0.5 / (particles.sigma[i as usize].powi(2))).collect(),
+    };
+    let binom = Binomials::new(p);
+    let ta = Instant::now();
+    let multipoles = upward_pass(&tree, &gamma, p, &binom);
+    let tb = Instant::now();
+    let locals = downward_pass(&tree, &lists, &gamma, &multipoles, p, &binom);
+    let tc = Instant::now();
+    let sorted = leaf_pass(&tree, &lists, &src, &multipoles, &locals, p, gradient);
+    if std::env::var_os("VPM_PROFILE").is_some() {
+        let mut pairs = 0usize;
+        for (b, bx) in tree.boxes.iter().enumerate() {
+            let ns: usize = lists.direct.of(b).iter().map(|&c| tree.boxes[c as usize].src.len()).sum();
+            pairs += ns * bx.tgt.len();
+        }
+        eprintln!("PROFILE near pairs {pairs} = {:.1} per target", pairs as f64 / tx.len() as f64);
+        eprintln!("PROFILE boxes {} up {:.3} down {:.3} leaf {:.3} | direct {} v {} w {} x {}", tree.boxes.len(),
+            (tb - ta).as_secs_f64(), (tc - tb).as_secs_f64(), tc.elapsed().as_secs_f64(), lists.direct.len(), lists.m2l.len(), lists.m2p.len(), lists.p2l.len());
+    }
+
+    // Back to the caller's target order.
+    let nc = direct::components(gradient);
+    let mut vals = vec![0.0; tx.len() * nc];
+    for (k, &orig) in tree.tgt_order.iter().enumerate() {
+        vals[orig as usize * nc..(orig as usize + 1) * nc].copy_from_slice(&sorted[k * nc..(k + 1) * nc]);
+    }
+    Evaluation {
+        induced: Induced::from_interleaved(&vals, gradient),
+        method: MethodUsed::Fmm { order: p },
+        timings: Timings { tree: tree_seconds, evaluate: t1.elapsed().as_secs_f64() },
+    }
+}
+
+fn centre(tree: &Tree, b: usize) -> C64 {
+    C64::new(tree.boxes[b].cx, tree.boxes[b].cy)
+}
+
+/// P2M at leaves, M2M upwards; level by level from the finest so children are done first.
+fn upward_pass(tree: &Tree, gamma: &[f64], p: usize, binom: &Binomials) -> Vec<C64> {
+    let nb = tree.boxes.len();
+    let mut m = vec![C64::new(0.0, 0.0); nb * p];
+    for level in tree.levels.iter().rev() {
+        let (head, children) = m.split_at_mut(level.end * p);
+        let this = &mut head[level.start * p..];
+        this.par_chunks_mut(p).enumerate().for_each(|(i, mb)| {
+            let b = level.start + i;
+            let bx = &tree.boxes[b];
+            if bx.src.is_empty() {
+                return;
+            }
+            if bx.is_leaf() {
+                let r = bx.src.clone();
+                ex::p2m(&tree.sx[r.clone()], &tree.sy[r.clone()], &gamma[r], bx.cx, bx.cy, bx.half, mb);
+            } else {
+                for c in bx.children() {
+                    let mc = &children[(c - level.end) * p..(c - level.end + 1) * p];
+                    ex::m2m(mc, centre(tree, c), tree.boxes[c].half, mb, centre(tree, b), bx.half, binom);
+                }
+            }
+        });
+    }
+    m
+}
+
+/// L2L from the parent, M2L over the V list, P2L over the X list; level by level downwards.
+fn downward_pass(tree: &Tree, lists: &InteractionLists, gamma: &[f64], m: &[C64], p: usize, binom: &Binomials) -> Vec<C64> {
+    let nb = tree.boxes.len();
+    let mut l = vec![C64::new(0.0, 0.0); nb * p];
+    for level in tree.levels.iter().skip(1) {
+        let (parents, rest) = l.split_at_mut(level.start * p);
+        let this = &mut rest[..level.len() * p];
+        this.par_chunks_mut(p).enumerate().for_each_init(
+            || M2lScratch::new(p),
+            |scratch, (i, lb)| {
+                let b = level.start + i;
+                let bx = &tree.boxes[b];
+                if bx.tgt.is_empty() {
+                    return;
+                }
+                let zb = centre(tree, b);
+                let parent = bx.parent as usize;
+                if bx.parent != NONE {
+                    let lp = &parents[parent * p..(parent + 1) * p];
+                    if lp.iter().any(|c| c.re != 0.0 || c.im != 0.0) {
+                        ex::l2l(lp, centre(tree, parent), tree.boxes[parent].half, lb, zb, bx.half, binom);
+                    }
+                }
+                for &c in lists.m2l.of(b) {
+                    let c = c as usize;
+                    ex::m2l(&m[c * p..(c + 1) * p], centre(tree, c), tree.boxes[c].half, lb, zb, bx.half, binom, scratch);
+                }
+                for &c in lists.p2l.of(b) {
+                    let r = tree.boxes[c as usize].src.clone();
+                    ex::p2l(&tree.sx[r.clone()], &tree.sy[r.clone()], &gamma[r], bx.cx, bx.cy, bx.half, lb);
+                }
+            },
+        );
+    }
+    l
+}
+
+/// For every leaf with targets: the direct list (its own and its ancestors') with the
+/// regularized kernel, then L2P and M2P for the far field. Returns interleaved values in
+/// sorted target order.
+fn leaf_pass(tree: &Tree, lists: &InteractionLists, src: &Sources, m: &[C64], l: &[C64], p: usize, gradient: bool) -> Vec<f64> {
+    let nc = direct::components(gradient);
+    let leaves: Vec<usize> = (0..tree.boxes.len()).filter(|&b| tree.boxes[b].is_leaf() && !tree.boxes[b].tgt.is_empty()).collect();
+    let per_leaf: Vec<Vec<f64>> = leaves
+        .par_iter()
+        .map(|&b| {
+            let bx = &tree.boxes[b];
+            let (tx, ty) = (&tree.tx[bx.tgt.clone()], &tree.ty[bx.tgt.clone()]);
+            let mut vals = vec![0.0; tx.len() * nc];
+            // Gather the near sources of this leaf and its ancestors into one contiguous
+            // buffer (merging runs that are adjacent in Morton order), so the kernel loop
+            // runs long and vectorised instead of once per small box.
+            let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
+            let mut far_multipoles: Vec<u32> = Vec::new();
+            let mut a = b;
+            loop {
+                runs.extend(lists.direct.of(a).iter().map(|&c| tree.boxes[c as usize].src.clone()));
+                far_multipoles.extend_from_slice(lists.m2p.of(a));
+                if tree.boxes[a].parent == NONE {
+                    break;
+                }
+                a = tree.boxes[a].parent as usize;
+            }
+            runs.sort_unstable_by_key(|r| r.start);
+            let mut near = Sources::default();
+            for r in runs {
+                near.x.extend_from_slice(&src.x[r.clone()]);
+                near.y.extend_from_slice(&src.y[r.clone()]);
+                near.k.extend_from_slice(&src.k[r.clone()]);
+                near.a.extend_from_slice(&src.a[r]);
+            }
+            direct::p2p(near.slice(0..near.len()), tx, ty, gradient, &mut vals);
+            let lb = &l[b * p..(b + 1) * p];
+            let has_local = lb.iter().any(|c| c.re != 0.0 || c.im != 0.0);
+            let wl = &far_multipoles;
+            if !has_local && wl.is_empty() {
+                return vals;
+            }
+            let zb = centre(tree, b);
+            for i in 0..tx.len() {
+                let z = C64::new(tx[i], ty[i]);
+                let (mut w, mut dw) = if has_local { ex::l2p(lb, zb, bx.half, z, gradient) } else { Default::default() };
+                for &c in wl {
+                    let c = c as usize;
+                    let (w2, dw2) = ex::m2p(&m[c * p..(c + 1) * p], centre(tree, c), tree.boxes[c].half, z, gradient);
+                    w += w2;
+                    dw += dw2;
+                }
+                // w = u − iv; dw/dz = ∂u/∂x − i ∂v/∂x, and the field is irrotational and
+                // divergence-free here: ∂u/∂y = ∂v/∂x, ∂v/∂y = −∂u/∂x.
+                let o = &mut vals[i * nc..(i + 1) * nc];
+                o[0] += w.re;
+                o[1] -= w.im;
+                if gradient {
+                    o[2] += dw.re;
+                    o[3] -= dw.im;
+                    o[4] -= dw.im;
+                    o[5] -= dw.re;
+                }
+            }
+            vals
+        })
+        .collect();
+    let mut out = vec![0.0; tree.tx.len() * nc];
+    for (&b, vals) in leaves.iter().zip(per_leaf) {
+        let r = tree.boxes[b].tgt.clone();
+        out[r.start * nc..r.end * nc].copy_from_slice(&vals);
+    }
+    out
 }
