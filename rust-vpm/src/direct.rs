@@ -10,7 +10,7 @@ use crate::kernel;
 use rayon::prelude::*;
 
 /// Targets processed together in the vectorised loops.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
 /// Sources prepared for summation: position and the per-particle factors of Eq. 9,
 /// k = Γ/(2π) and a = 1/(2σ²).
@@ -100,6 +100,83 @@ pub fn p2p(src: SourceSlice<'_>, tx: &[f64], ty: &[f64], gradient: bool, out: &m
     }
 }
 
+/// Like [`p2p`], but each block of [`LANES`] targets sums the sources at least `r_cut` from
+/// all of its targets with the point-vortex kernel, which has no exponential and costs a
+/// third as much. Beyond r_cut the Gaussian term is below the tolerance (the same rule the
+/// expansions obey, see [`crate::tree`]), so this changes nothing but the cost; `scratch`
+/// holds the per-block gathers between calls.
+pub fn p2p_split(
+    src: SourceSlice<'_>,
+    tx: &[f64],
+    ty: &[f64],
+    gradient: bool,
+    r_cut: f64,
+    scratch: &mut SplitScratch,
+    out: &mut [f64],
+) {
+    let nc = components(gradient);
+    let r2_cut = r_cut * r_cut;
+    let mut start = 0;
+    while start < tx.len() {
+        let n = (tx.len() - start).min(LANES);
+        let mut bx = [tx[start + n - 1]; LANES];
+        let mut by = [ty[start + n - 1]; LANES];
+        bx[..n].copy_from_slice(&tx[start..start + n]);
+        by[..n].copy_from_slice(&ty[start..start + n]);
+        let (x0, x1) =
+            (bx.iter().copied().fold(f64::INFINITY, f64::min), bx.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        let (y0, y1) =
+            (by.iter().copied().fold(f64::INFINITY, f64::min), by.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        scratch.near.clear();
+        scratch.far.clear();
+        for j in 0..src.x.len() {
+            let dx = (x0 - src.x[j]).max(src.x[j] - x1).max(0.0);
+            let dy = (y0 - src.y[j]).max(src.y[j] - y1).max(0.0);
+            let d2 = dx * dx + dy * dy;
+            let to = if d2 >= r2_cut && d2 > 0.0 { &mut scratch.far } else { &mut scratch.near };
+            to.x.push(src.x[j]);
+            to.y.push(src.y[j]);
+            to.k.push(src.k[j]);
+            to.a.push(src.a[j]);
+        }
+        let (near, far) = (scratch.near.slice(0..scratch.near.len()), scratch.far.slice(0..scratch.far.len()));
+        let o = &mut out[start * nc..(start + n) * nc];
+        if gradient {
+            let acc = block_gradient(near, &bx, &by);
+            let acc_far = block_gradient_point(far, &bx, &by);
+            for l in 0..n {
+                for c in 0..6 {
+                    o[l * 6 + c] += acc[c][l] + acc_far[c][l];
+                }
+            }
+        } else {
+            let (au, av) = block_velocity(near, &bx, &by);
+            let (fu, fv) = block_velocity_point(far, &bx, &by);
+            for l in 0..n {
+                o[l * 2] += au[l] + fu[l];
+                o[l * 2 + 1] += av[l] + fv[l];
+            }
+        }
+        start += n;
+    }
+}
+
+/// Reusable buffers of [`p2p_split`].
+#[derive(Debug, Default)]
+pub struct SplitScratch {
+    near: Sources,
+    far: Sources,
+}
+
+impl Sources {
+    fn clear(&mut self) {
+        self.x.clear();
+        self.y.clear();
+        self.k.clear();
+        self.a.clear();
+    }
+}
+
 #[inline(always)]
 fn block_velocity(src: SourceSlice<'_>, bx: &[f64; LANES], by: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
     let mut au = [0.0; LANES];
@@ -125,6 +202,44 @@ fn block_gradient(src: SourceSlice<'_>, bx: &[f64; LANES], by: &[f64; LANES]) ->
             for c in 0..6 {
                 acc[c][l] += g[c];
             }
+        }
+    }
+    acc
+}
+
+#[inline(always)]
+fn block_velocity_point(src: SourceSlice<'_>, bx: &[f64; LANES], by: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
+    let mut au = [0.0; LANES];
+    let mut av = [0.0; LANES];
+    for j in 0..src.x.len() {
+        let (xj, yj, kj) = (src.x[j], src.y[j], src.k[j]);
+        for l in 0..LANES {
+            let (dx, dy) = (bx[l] - xj, by[l] - yj);
+            let f = kj / (dx * dx + dy * dy);
+            au[l] -= dy * f;
+            av[l] += dx * f;
+        }
+    }
+    (au, av)
+}
+
+#[inline(always)]
+fn block_gradient_point(src: SourceSlice<'_>, bx: &[f64; LANES], by: &[f64; LANES]) -> [[f64; LANES]; 6] {
+    let mut acc = [[0.0; LANES]; 6];
+    for j in 0..src.x.len() {
+        let (xj, yj, kj) = (src.x[j], src.y[j], src.k[j]);
+        for l in 0..LANES {
+            let (dx, dy) = (bx[l] - xj, by[l] - yj);
+            // F = 1/r², F' = −1/r⁴ in the formulas of `kernel::velocity_gradient`.
+            let inv = 1.0 / (dx * dx + dy * dy);
+            let f = kj * inv;
+            let kdf2 = -2.0 * f * inv;
+            acc[0][l] -= dy * f;
+            acc[1][l] += dx * f;
+            acc[2][l] -= kdf2 * dx * dy;
+            acc[3][l] -= f + kdf2 * dy * dy;
+            acc[4][l] += f + kdf2 * dx * dx;
+            acc[5][l] += kdf2 * dx * dy;
         }
     }
     acc

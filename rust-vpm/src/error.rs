@@ -41,7 +41,11 @@ pub enum VpmError {
 
     /// An I/O operation on a named file failed.
     #[error("{}: {source}", path.display())]
-    Io { path: PathBuf, #[source] source: std::io::Error },
+    Io {
+        path: PathBuf,
+        #[source]
+        source: std::io::Error,
+    },
 }
 
 impl VpmError {

@@ -112,11 +112,13 @@ pub struct Evaluation {
     pub timings: Timings,
 }
 
-/// Cost model: direct summation costs ~N·M kernel evaluations; the FMM costs a near field
-/// of roughly `FMM_POINT_COST` kernel evaluations per point plus O(p²) translations. Direct
-/// wins when N·M < FMM_POINT_COST·(N + M) (calibrated with `vpm bench`).
+/// Cost model: direct summation costs N·M kernel evaluations; the FMM costs about
+/// `FMM_POINT_COST` kernel evaluations' worth per point (its near field of a few hundred
+/// pairs per target at the default tolerance, plus tree and expansions: ~2 µs per point
+/// against ~1e-8 s per kernel evaluation in `vpm bench`). Direct wins when
+/// N·M < FMM_POINT_COST·(N + M), i.e. below ~600 particles interacting with themselves.
 pub fn prefer_direct(n_sources: usize, n_targets: usize) -> bool {
-    const FMM_POINT_COST: f64 = 1500.0;
+    const FMM_POINT_COST: f64 = 300.0;
     (n_sources as f64) * (n_targets as f64) < FMM_POINT_COST * (n_sources + n_targets) as f64
 }
 

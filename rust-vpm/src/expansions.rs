@@ -114,7 +114,16 @@ pub fn m2m(mc: &[C64], zc: C64, rho_c: f64, mp: &mut [C64], zp: C64, rho_p: f64,
 
 /// M2L: multipole `m` (centre zm, scale ρm) to a local expansion `l` (zl, ρl), added.
 /// With t = z_l − z_m: b_l = (−1)^l t^(−l−1) Σ_k C(k+l, k) a_k t^(−k).
-pub fn m2l(m: &[C64], zm: C64, rho_m: f64, l: &mut [C64], zl: C64, rho_l: f64, binom: &Binomials, scratch: &mut M2lScratch) {
+pub fn m2l(
+    m: &[C64],
+    zm: C64,
+    rho_m: f64,
+    l: &mut [C64],
+    zl: C64,
+    rho_l: f64,
+    binom: &Binomials,
+    scratch: &mut M2lScratch,
+) {
     let p = m.len();
     let t = zl - zm;
     let inv_t = 1.0 / t;

@@ -74,22 +74,9 @@ pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bo
         a: tree.src_order.iter().map(|&i| 0.5 / (particles.sigma[i as usize].powi(2))).collect(),
     };
     let binom = Binomials::new(p);
-    let ta = Instant::now();
     let multipoles = upward_pass(&tree, &gamma, p, &binom);
-    let tb = Instant::now();
     let locals = downward_pass(&tree, &lists, &gamma, &multipoles, p, &binom);
-    let tc = Instant::now();
-    let sorted = leaf_pass(&tree, &lists, &src, &multipoles, &locals, p, gradient);
-    if std::env::var_os("VPM_PROFILE").is_some() {
-        let mut pairs = 0usize;
-        for (b, bx) in tree.boxes.iter().enumerate() {
-            let ns: usize = lists.direct.of(b).iter().map(|&c| tree.boxes[c as usize].src.len()).sum();
-            pairs += ns * bx.tgt.len();
-        }
-        eprintln!("PROFILE near pairs {pairs} = {:.1} per target", pairs as f64 / tx.len() as f64);
-        eprintln!("PROFILE boxes {} up {:.3} down {:.3} leaf {:.3} | direct {} v {} w {} x {}", tree.boxes.len(),
-            (tb - ta).as_secs_f64(), (tc - tb).as_secs_f64(), tc.elapsed().as_secs_f64(), lists.direct.len(), lists.m2l.len(), lists.m2p.len(), lists.p2l.len());
-    }
+    let sorted = leaf_pass(&tree, &lists, &src, &multipoles, &locals, p, gradient, params.r_cut);
 
     // Back to the caller's target order.
     let nc = direct::components(gradient);
@@ -136,7 +123,14 @@ fn upward_pass(tree: &Tree, gamma: &[f64], p: usize, binom: &Binomials) -> Vec<C
 }
 
 /// L2L from the parent, M2L over the V list, P2L over the X list; level by level downwards.
-fn downward_pass(tree: &Tree, lists: &InteractionLists, gamma: &[f64], m: &[C64], p: usize, binom: &Binomials) -> Vec<C64> {
+fn downward_pass(
+    tree: &Tree,
+    lists: &InteractionLists,
+    gamma: &[f64],
+    m: &[C64],
+    p: usize,
+    binom: &Binomials,
+) -> Vec<C64> {
     let nb = tree.boxes.len();
     let mut l = vec![C64::new(0.0, 0.0); nb * p];
     for level in tree.levels.iter().skip(1) {
@@ -160,7 +154,16 @@ fn downward_pass(tree: &Tree, lists: &InteractionLists, gamma: &[f64], m: &[C64]
                 }
                 for &c in lists.m2l.of(b) {
                     let c = c as usize;
-                    ex::m2l(&m[c * p..(c + 1) * p], centre(tree, c), tree.boxes[c].half, lb, zb, bx.half, binom, scratch);
+                    ex::m2l(
+                        &m[c * p..(c + 1) * p],
+                        centre(tree, c),
+                        tree.boxes[c].half,
+                        lb,
+                        zb,
+                        bx.half,
+                        binom,
+                        scratch,
+                    );
                 }
                 for &c in lists.p2l.of(b) {
                     let r = tree.boxes[c as usize].src.clone();
@@ -175,12 +178,23 @@ fn downward_pass(tree: &Tree, lists: &InteractionLists, gamma: &[f64], m: &[C64]
 /// For every leaf with targets: the direct list (its own and its ancestors') with the
 /// regularized kernel, then L2P and M2P for the far field. Returns interleaved values in
 /// sorted target order.
-fn leaf_pass(tree: &Tree, lists: &InteractionLists, src: &Sources, m: &[C64], l: &[C64], p: usize, gradient: bool) -> Vec<f64> {
+#[allow(clippy::too_many_arguments)]
+fn leaf_pass(
+    tree: &Tree,
+    lists: &InteractionLists,
+    src: &Sources,
+    m: &[C64],
+    l: &[C64],
+    p: usize,
+    gradient: bool,
+    r_cut: f64,
+) -> Vec<f64> {
     let nc = direct::components(gradient);
-    let leaves: Vec<usize> = (0..tree.boxes.len()).filter(|&b| tree.boxes[b].is_leaf() && !tree.boxes[b].tgt.is_empty()).collect();
+    let leaves: Vec<usize> =
+        (0..tree.boxes.len()).filter(|&b| tree.boxes[b].is_leaf() && !tree.boxes[b].tgt.is_empty()).collect();
     let per_leaf: Vec<Vec<f64>> = leaves
         .par_iter()
-        .map(|&b| {
+        .map_init(direct::SplitScratch::default, |scratch, &b| {
             let bx = &tree.boxes[b];
             let (tx, ty) = (&tree.tx[bx.tgt.clone()], &tree.ty[bx.tgt.clone()]);
             let mut vals = vec![0.0; tx.len() * nc];
@@ -206,7 +220,7 @@ fn leaf_pass(tree: &Tree, lists: &InteractionLists, src: &Sources, m: &[C64], l:
                 near.k.extend_from_slice(&src.k[r.clone()]);
                 near.a.extend_from_slice(&src.a[r]);
             }
-            direct::p2p(near.slice(0..near.len()), tx, ty, gradient, &mut vals);
+            direct::p2p_split(near.slice(0..near.len()), tx, ty, gradient, r_cut, scratch, &mut vals);
             let lb = &l[b * p..(b + 1) * p];
             let has_local = lb.iter().any(|c| c.re != 0.0 || c.im != 0.0);
             let wl = &far_multipoles;
@@ -216,7 +230,8 @@ fn leaf_pass(tree: &Tree, lists: &InteractionLists, src: &Sources, m: &[C64], l:
             let zb = centre(tree, b);
             for i in 0..tx.len() {
                 let z = C64::new(tx[i], ty[i]);
-                let (mut w, mut dw) = if has_local { ex::l2p(lb, zb, bx.half, z, gradient) } else { Default::default() };
+                let (mut w, mut dw) =
+                    if has_local { ex::l2p(lb, zb, bx.half, z, gradient) } else { Default::default() };
                 for &c in wl {
                     let c = c as usize;
                     let (w2, dw2) = ex::m2p(&m[c * p..(c + 1) * p], centre(tree, c), tree.boxes[c].half, z, gradient);

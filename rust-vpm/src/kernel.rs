@@ -26,28 +26,47 @@ const SERIES_Q: f64 = 1e-3;
 #[inline(always)]
 pub fn exp_neg(x: f64) -> f64 {
     const LOG2E: f64 = std::f64::consts::LOG2_E;
-    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     // 1.5·2^52: adding it rounds to an integer and leaves that integer in the low mantissa bits.
     const MAGIC: f64 = 6_755_399_441_055_744.0;
     let x = x.clamp(-700.0, 0.0);
     let t = x.mul_add(LOG2E, MAGIC);
     let k = t - MAGIC;
     let r = k.mul_add(-LN2_LO, k.mul_add(-LN2_HI, x));
-    // Taylor polynomial of e^r on |r| ≤ ln2/2, degree 12 (truncation < 2e-16 relative).
-    let mut p: f64 = 1.0 / 479_001_600.0;
-    p = p.mul_add(r, 1.0 / 39_916_800.0);
-    p = p.mul_add(r, 1.0 / 3_628_800.0);
-    p = p.mul_add(r, 1.0 / 362_880.0);
-    p = p.mul_add(r, 1.0 / 40_320.0);
-    p = p.mul_add(r, 1.0 / 5_040.0);
-    p = p.mul_add(r, 1.0 / 720.0);
-    p = p.mul_add(r, 1.0 / 120.0);
-    p = p.mul_add(r, 1.0 / 24.0);
-    p = p.mul_add(r, 1.0 / 6.0);
-    p = p.mul_add(r, 0.5);
-    p = p.mul_add(r, 1.0);
-    p = p.mul_add(r, 1.0);
+    // Taylor polynomial of e^r on |r| ≤ ln2/2, degree 12 (truncation < 2e-16 relative),
+    // by Estrin's scheme: four dependent FMA levels instead of Horner's twelve, so the
+    // kernel loops are not bound by FMA latency.
+    const C: [f64; 13] = [
+        1.0,
+        1.0,
+        0.5,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+    ];
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let a0 = C[1].mul_add(r, C[0]);
+    let a1 = C[3].mul_add(r, C[2]);
+    let a2 = C[5].mul_add(r, C[4]);
+    let a3 = C[7].mul_add(r, C[6]);
+    let a4 = C[9].mul_add(r, C[8]);
+    let a5 = C[11].mul_add(r, C[10]);
+    let b0 = a1.mul_add(r2, a0);
+    let b1 = a3.mul_add(r2, a2);
+    let b2 = a5.mul_add(r2, a4);
+    let c0 = b1.mul_add(r4, b0);
+    let c1 = C[12].mul_add(r4, b2);
+    let p = c1.mul_add(r8, c0);
     // 2^k from the integer left in t's mantissa: (k + 1023) into the exponent field.
     let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
     p * scale
@@ -93,14 +112,7 @@ pub fn velocity(dx: f64, dy: f64, k: f64, a: f64) -> (f64, f64) {
 pub fn velocity_gradient(dx: f64, dy: f64, k: f64, a: f64) -> [f64; 6] {
     let (f, df, _) = f_and_df_of_r2(dx * dx + dy * dy, a);
     let kdf2 = 2.0 * k * df;
-    [
-        -k * dy * f,
-        k * dx * f,
-        -kdf2 * dx * dy,
-        -k * f - kdf2 * dy * dy,
-        k * f + kdf2 * dx * dx,
-        kdf2 * dx * dy,
-    ]
+    [-k * dy * f, k * dx * f, -kdf2 * dx * dy, -k * f - kdf2 * dy * dy, k * f + kdf2 * dx * dx, kdf2 * dx * dy]
 }
 
 /// Particle vorticity (Eqs. 4–6): Γ ζ_σ(r) = Γ/(2πσ²) e^(−r²/(2σ²)) = 2 k a e^(−a r²).
@@ -177,14 +189,20 @@ mod tests {
         let (k, a) = (-0.7, 3.0);
         for &(x, y) in &[(0.3, -0.2), (0.01, 0.02), (1.5, 0.4), (1e-4, -3e-5)] {
             let g = velocity_gradient(x, y, k, a);
-            let h = 1e-6 * (x * x + y * y as f64).sqrt().max(1e-3);
+            let h = 1e-6 * (x * x + y * y).sqrt().max(1e-3);
             let (upx, vpx) = velocity(x + h, y, k, a);
             let (umx, vmx) = velocity(x - h, y, k, a);
             let (upy, vpy) = velocity(x, y + h, k, a);
             let (umy, vmy) = velocity(x, y - h, k, a);
-            let fd = [(upx - umx) / (2.0 * h), (upy - umy) / (2.0 * h), (vpx - vmx) / (2.0 * h), (vpy - vmy) / (2.0 * h)];
+            let fd =
+                [(upx - umx) / (2.0 * h), (upy - umy) / (2.0 * h), (vpx - vmx) / (2.0 * h), (vpy - vmy) / (2.0 * h)];
             for c in 0..4 {
-                assert!((g[2 + c] - fd[c]).abs() < 1e-6 * (1.0 + fd[c].abs()), "{x},{y} comp {c}: {} vs {}", g[2 + c], fd[c]);
+                assert!(
+                    (g[2 + c] - fd[c]).abs() < 1e-6 * (1.0 + fd[c].abs()),
+                    "{x},{y} comp {c}: {} vs {}",
+                    g[2 + c],
+                    fd[c]
+                );
             }
             // Divergence-free, and the curl is the Gaussian vorticity of Eqs. 4-6.
             assert!((g[2] + g[5]).abs() < 1e-12 * (1.0 + g[2].abs()));
@@ -207,7 +225,10 @@ mod tests {
         }
         let (lu, lv) = (lu / (h * h), lv / (h * h));
         let (au, av) = laplacian(x, y, k, a);
-        assert!((au - lu).abs() < 1e-4 * (1.0 + au.abs()) && (av - lv).abs() < 1e-4 * (1.0 + av.abs()), "{au} {lu} {av} {lv}");
+        assert!(
+            (au - lu).abs() < 1e-4 * (1.0 + au.abs()) && (av - lv).abs() < 1e-4 * (1.0 + av.abs()),
+            "{au} {lu} {av} {lv}"
+        );
     }
 
     #[test]

@@ -8,6 +8,7 @@
 //! |---|---|---|
 //! | [`particles`] | Gaussian particles x, Γ, σ | Eqs. 4–6 |
 //! | [`kernel`] | regularized Biot–Savart kernel, ω̂, ∇²û | Eqs. 5, 6, 9 |
+//! | [`bench`] | seeded benchmark inputs, sample errors, peak RSS | |
 //! | [`direct`] | direct summation (near field, small problems) | Eq. 9 |
 //! | [`tree`] | adaptive quadtree, Carrier–Greengard–Rokhlin lists | §II.C.3 |
 //! | [`expansions`] | complex multipole/local expansions | Eqs. 16–19, 25 |
@@ -20,15 +21,30 @@
 //! | [`io`] | CSV / NumPy / VTK particle and point files | |
 //! | [`scene`] | initial vortices and pure-Lagrangian runs | |
 
+// Kernels and expansions index several arrays in step; index loops read clearer there.
+#![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
+
+pub mod bench;
+pub mod config;
+pub mod diffusion;
 pub mod direct;
 pub mod error;
 pub mod evaluate;
 pub mod expansions;
 pub mod fmm;
+pub mod integrate;
+pub mod io;
 pub mod kernel;
 pub mod particles;
+pub mod scene;
 pub mod tree;
+pub mod vorticity;
 
+pub use config::SceneConfig;
+pub use diffusion::Diffusion;
 pub use error::{Result, VpmError};
 pub use evaluate::{induce, induce_self, EvalOptions, Evaluation, Gradient, Induced, Method, MethodUsed, Timings};
+pub use integrate::{rk4_step, ExternalVelocity, FreeStream, NoExternal, Stepper};
 pub use particles::Particles;
+pub use scene::{run_scene, SceneReport};
+pub use vorticity::{laplacian_at, vorticity_at};

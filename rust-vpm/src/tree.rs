@@ -179,8 +179,15 @@ fn quadrant(code: u64, level: u32) -> u64 {
     (code >> (2 * (MAX_LEVEL - level))) & 3
 }
 
+/// The bounding box of nothing: every union with it is the other box.
+const EMPTY_BBOX: [f64; 4] = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+
+fn union(a: &[f64; 4], b: &[f64; 4]) -> [f64; 4] {
+    [a[0].min(b[0]), a[1].max(b[1]), a[2].min(b[2]), a[3].max(b[3])]
+}
+
 fn bbox(x: &[f64], y: &[f64]) -> [f64; 4] {
-    let mut b = [f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY];
+    let mut b = EMPTY_BBOX;
     for (&xi, &yi) in x.iter().zip(y) {
         b[0] = b[0].min(xi);
         b[1] = b[1].max(xi);
@@ -249,7 +256,8 @@ impl Tree {
             src_bbox: all,
             tgt_bbox: tb,
         }];
-        let mut levels = vec![0..1];
+        let mut levels: Vec<Range<usize>> = Vec::new();
+        levels.push(0..1);
         let mut level = 0;
         loop {
             let range = levels[level as usize].clone();
@@ -304,8 +312,8 @@ impl Tree {
                         parent: b as u32,
                         first_child: NONE,
                         n_children: 0,
-                        src_bbox: bbox(&ssx[sr[q].clone()], &ssy[sr[q].clone()]),
-                        tgt_bbox: bbox(&stx[tr[q].clone()], &sty[tr[q].clone()]),
+                        src_bbox: EMPTY_BBOX,
+                        tgt_bbox: EMPTY_BBOX,
                         src: sr[q].clone(),
                         tgt: tr[q].clone(),
                     });
@@ -319,6 +327,22 @@ impl Tree {
             }
             levels.push(start..boxes.len());
             level += 1;
+        }
+        // Bounding boxes bottom-up: leaves from their points, parents as the union of their
+        // children, so each point is visited once rather than once per level.
+        for level in levels.iter().rev() {
+            for b in level.clone() {
+                let bx = &boxes[b];
+                let (s, t) = if bx.is_leaf() {
+                    (bbox(&ssx[bx.src.clone()], &ssy[bx.src.clone()]), bbox(&stx[bx.tgt.clone()], &sty[bx.tgt.clone()]))
+                } else {
+                    bx.children().fold((EMPTY_BBOX, EMPTY_BBOX), |(s, t), c| {
+                        (union(&s, &boxes[c].src_bbox), union(&t, &boxes[c].tgt_bbox))
+                    })
+                };
+                boxes[b].src_bbox = s;
+                boxes[b].tgt_bbox = t;
+            }
         }
         Tree { boxes, levels, src_order, tgt_order, sx: ssx, sy: ssy, tx: stx, ty: sty }
     }
@@ -467,10 +491,10 @@ impl Tree {
             };
             lists[k][t as usize].push(c);
         }
-        for l in lists.iter_mut().flatten() {
+        lists.par_iter_mut().flatten().for_each(|l| {
             l.sort_unstable();
             l.dedup();
-        }
+        });
         let [direct, m2l, p2l, m2p] = lists.map(Lists::from_nested);
         InteractionLists { direct, m2l, p2l, m2p }
     }
@@ -571,7 +595,11 @@ mod tests {
                     }
                 }
             }
-            assert!(count.iter().all(|&c| c == 1), "r_cut {r_cut}: counts {:?}", count.iter().filter(|&&c| c != 1).count());
+            assert!(
+                count.iter().all(|&c| c == 1),
+                "r_cut {r_cut}: counts {:?}",
+                count.iter().filter(|&&c| c != 1).count()
+            );
             // Far pairs respect the cutoff.
             for b in 0..tree.boxes.len() {
                 for l in [&lists.m2l, &lists.p2l, &lists.m2p] {

@@ -58,14 +58,15 @@ fn identical_results_for_one_and_two_threads() {
     let t = uniform(20_000, 13);
     for method in [Method::Fmm, Method::Direct] {
         let n = if method == Method::Direct { 3_000 } else { p.len() };
-        let q = Particles::from_columns(p.x[..n].to_vec(), p.y[..n].to_vec(), p.gamma[..n].to_vec(), p.sigma[..n].to_vec()).unwrap();
-        let run = |threads: usize| {
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap()
-                .install(|| induce(&q, &t.x, &t.y, &EvalOptions { tol: 1e-6, gradient: true, method }).unwrap().induced)
-        };
+        let q =
+            Particles::from_columns(p.x[..n].to_vec(), p.y[..n].to_vec(), p.gamma[..n].to_vec(), p.sigma[..n].to_vec())
+                .unwrap();
+        let run =
+            |threads: usize| {
+                rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap().install(|| {
+                    induce(&q, &t.x, &t.y, &EvalOptions { tol: 1e-6, gradient: true, method }).unwrap().induced
+                })
+            };
         let (one, two) = (run(1), run(2));
         assert!(one == two, "{method:?}: results differ between 1 and 2 threads");
     }

@@ -1,0 +1,324 @@
+//! Particle vorticity ω̂ (Eqs. 4–6) and the Laplacian of the particle velocity ∇²û at
+//! arbitrary points.
+//!
+//! Both are sums of Gaussians, e^(−r²/(2σ²)) times a polynomial, so unlike the velocity
+//! (Eq. 9, a 1/r far field) they are short-ranged: a particle farther than the cutoff of
+//! [`kernel::gaussian_cutoff_radius`] contributes less than `tol` relative to its peak, and
+//! an R*-tree of the particles ([`Neighbours`]) finds the few that matter. No FMM is needed.
+//!
+//! Each target sums its neighbours in increasing particle index, so the result does not
+//! depend on the thread count or on the tree's internal order.
+
+use crate::direct::Sources;
+use crate::error::{Result, VpmError};
+use crate::evaluate::{validate_targets, EvalOptions};
+use crate::{kernel, Particles};
+use rayon::prelude::*;
+use rstar::primitives::GeomWithData;
+use rstar::RTree;
+
+/// Fixed-radius neighbour search over a static set of 2D points (particle positions): a
+/// thin wrapper over an R*-tree of the `rstar` crate, bulk-loaded once per evaluation.
+/// Answers come sorted by point index, so sums over them run in a fixed order and are
+/// bit-identical whatever the thread count.
+///
+/// Why rstar and not kiddo: kiddo 4.2.1 panics on particle lattices, where many points
+/// share a coordinate — its mutable `KdTree` once more than 32 points share one (kiddo
+/// issues #78, #475) and its `ImmutableKdTree` in `optimize_stems` ("mid > len") on an
+/// 81×81 lattice. Lattices are exactly what scenes seed. rstar's bulk load splits by
+/// partitioning (select_nth), so equal coordinates and coincident points only make leaves of equal
+/// envelopes; the tests below cover an 81×81 lattice and 10,000 coincident points.
+pub(crate) struct Neighbours {
+    tree: RTree<GeomWithData<[f64; 2], u32>>,
+}
+
+impl Neighbours {
+    /// Index points (x_i, y_i); the caller guarantees finite coordinates and
+    /// `x.len() == y.len()`.
+    ///
+    /// # Panics
+    /// With more than `u32::MAX` points (over 100 GiB of particles, far past any run).
+    pub(crate) fn new(x: &[f64], y: &[f64]) -> Self {
+        debug_assert_eq!(x.len(), y.len());
+        let points = x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .map(|(i, (&xi, &yi))| GeomWithData::new([xi, yi], u32::try_from(i).expect("more than u32::MAX particles")))
+            .collect();
+        Neighbours { tree: RTree::bulk_load(points) }
+    }
+
+    /// Indices of the points strictly closer than `radius` to (qx, qy), written to `out`
+    /// (cleared first) in increasing order.
+    pub(crate) fn within(&self, qx: f64, qy: f64, radius: f64, out: &mut Vec<u32>) {
+        out.clear();
+        let r2 = radius * radius;
+        // rstar keeps points at squared distance ≤ r2; the sum is rounded the same way as
+        // here, so the strict test below drops exactly the points on the circle.
+        let (mut lo, mut hi) = (u32::MAX, 0);
+        out.extend(self.tree.locate_within_distance([qx, qy], r2).filter_map(|p| {
+            let [px, py] = *p.geom();
+            let (dx, dy) = (qx - px, qy - py);
+            (dx * dx + dy * dy < r2).then(|| {
+                lo = lo.min(p.data);
+                hi = hi.max(p.data);
+                p.data
+            })
+        }));
+        // The tree returns points in spatial order, and sorting them took about a third of
+        // a PSE rate evaluation on a 3025-particle lattice. When the indices span few 64-bit words (lattices, where
+        // neighbours' indices are close), a bitmap orders them in one pass instead.
+        if out.len() < 32 || ((hi >> 6) - (lo >> 6)) as usize >= out.len() {
+            out.sort_unstable();
+            return;
+        }
+        SCRATCH.with_borrow_mut(|words| {
+            let (first, last) = ((lo >> 6) as usize, (hi >> 6) as usize);
+            if words.len() <= last {
+                words.resize(last + 1, 0);
+            }
+            for &j in out.iter() {
+                words[(j >> 6) as usize] |= 1 << (j & 63);
+            }
+            out.clear();
+            // Every word is left zero again for the next query.
+            for (w, word) in words[first..=last].iter_mut().enumerate() {
+                let mut bits = std::mem::take(word);
+                while bits != 0 {
+                    out.push(((first + w) as u32) << 6 | bits.trailing_zeros());
+                    bits &= bits - 1;
+                }
+            }
+        });
+    }
+}
+
+thread_local! {
+    /// Per-thread all-zero bitmap of point indices for [`Neighbours::within`].
+    static SCRATCH: std::cell::RefCell<Vec<u64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+fn check_inputs(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<()> {
+    EvalOptions { tol, ..EvalOptions::default() }.validate()?;
+    p.validate()?;
+    validate_targets(tx, ty)
+}
+
+/// Particle vorticity ω̂(x) = Σ_i Γ_i ζ_σi(x − x_i) (1/s, Eqs. 4–6) at the targets (tx, ty).
+///
+/// Particles farther than `kernel::gaussian_cutoff_radius(σ_max, tol, false)` from a target
+/// are skipped: each skipped term is below `tol` times that particle's peak vorticity.
+pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<Vec<f64>> {
+    check_inputs(p, tx, ty, tol)?;
+    if p.is_empty() {
+        return Ok(vec![0.0; tx.len()]);
+    }
+    let src = Sources::from_particles(p);
+    let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, false);
+    let tree = Neighbours::new(&p.x, &p.y);
+    Ok((0..tx.len())
+        .into_par_iter()
+        .map_init(Vec::new, |near, i| {
+            tree.within(tx[i], ty[i], r_cut, near);
+            near.iter()
+                .map(|&j| {
+                    let j = j as usize;
+                    kernel::vorticity(tx[i] - src.x[j], ty[i] - src.y[j], src.k[j], src.a[j])
+                })
+                .sum()
+        })
+        .collect())
+}
+
+/// Laplacian of the particle velocity ∇²û = (−∂ω̂/∂y, ∂ω̂/∂x) (1/(m·s)) at the targets;
+/// this is the viscous term ν∇²u of the momentum equation whose curl is Eq. 8's ν∇²ω.
+///
+/// The terms carry an extra factor r/σ² over the vorticity, so the cutoff is the gradient
+/// one, `kernel::gaussian_cutoff_radius(σ_max, tol, true)`, where (1 + 2q)e^(−q) ≤ tol
+/// with q = r²/(2σ²) bounds the skipped terms relative to their peak.
+pub fn laplacian_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<(Vec<f64>, Vec<f64>)> {
+    check_inputs(p, tx, ty, tol)?;
+    if p.is_empty() {
+        return Ok((vec![0.0; tx.len()], vec![0.0; tx.len()]));
+    }
+    let src = Sources::from_particles(p);
+    let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, true);
+    let tree = Neighbours::new(&p.x, &p.y);
+    let pairs: Vec<(f64, f64)> = (0..tx.len())
+        .into_par_iter()
+        .map_init(Vec::new, |near, i| {
+            tree.within(tx[i], ty[i], r_cut, near);
+            let (mut lx, mut ly) = (0.0, 0.0);
+            for &j in near.iter() {
+                let j = j as usize;
+                let (a, b) = kernel::laplacian(tx[i] - src.x[j], ty[i] - src.y[j], src.k[j], src.a[j]);
+                lx += a;
+                ly += b;
+            }
+            (lx, ly)
+        })
+        .collect();
+    Ok(pairs.into_iter().unzip())
+}
+
+/// Relative L2 difference ‖a − b‖₂ / ‖b‖₂ (0 when both are zero, ∞ when only `b` is).
+pub fn relative_l2(a: &[f64], b: &[f64]) -> Result<f64> {
+    if a.len() != b.len() {
+        return Err(VpmError::LengthMismatch { what: "compared values", got: a.len(), expected: b.len() });
+    }
+    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum();
+    let den: f64 = b.iter().map(|y| y * y).sum();
+    Ok(if num == 0.0 { 0.0 } else { (num / den).sqrt() })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::direct::direct_vorticity_laplacian;
+
+    /// A lattice block plus a few scattered particles with unequal cores.
+    fn cloud() -> Particles {
+        let mut p = Particles::new();
+        for i in 0..30 {
+            for j in 0..30 {
+                let (x, y) = (i as f64 * 0.02 - 0.3, j as f64 * 0.02 - 0.3);
+                p.push(x, y, (-(x * x + y * y) / 0.02).exp() * 4e-4, 0.02);
+            }
+        }
+        for k in 0..40 {
+            let t = k as f64;
+            p.push((t * 1.3).sin() * 0.5, (t * 0.7).cos() * 0.5, 0.01 * (t * 0.9).sin(), 0.01 + 0.002 * (k % 5) as f64);
+        }
+        p
+    }
+
+    fn targets() -> (Vec<f64>, Vec<f64>) {
+        let tx: Vec<f64> = (0..500).map(|i| ((i as f64) * 0.618).fract() * 1.4 - 0.7).collect();
+        let ty: Vec<f64> = (0..500).map(|i| ((i as f64) * 0.414).fract() * 1.4 - 0.7).collect();
+        (tx, ty)
+    }
+
+    #[test]
+    fn matches_direct_summation_within_tol() {
+        let p = cloud();
+        let (tx, ty) = targets();
+        let exact = direct_vorticity_laplacian(&Sources::from_particles(&p), &tx, &ty);
+        let w_exact: Vec<f64> = exact.iter().map(|e| e[0]).collect();
+        let lx_exact: Vec<f64> = exact.iter().map(|e| e[1]).collect();
+        let ly_exact: Vec<f64> = exact.iter().map(|e| e[2]).collect();
+        for tol in [1e-4, 1e-8, 1e-12] {
+            let w = vorticity_at(&p, &tx, &ty, tol).unwrap();
+            let (lx, ly) = laplacian_at(&p, &tx, &ty, tol).unwrap();
+            let ew = relative_l2(&w, &w_exact).unwrap();
+            let el =
+                ((relative_l2(&lx, &lx_exact).unwrap()).powi(2) + relative_l2(&ly, &ly_exact).unwrap().powi(2)).sqrt();
+            assert!(ew <= tol, "tol {tol}: vorticity error {ew}");
+            assert!(el <= tol, "tol {tol}: laplacian error {el}");
+        }
+    }
+
+    #[test]
+    fn identical_for_one_and_two_threads() {
+        let p = cloud();
+        let (tx, ty) = targets();
+        let run =
+            |n: usize| {
+                rayon::ThreadPoolBuilder::new().num_threads(n).build().unwrap().install(|| {
+                    (vorticity_at(&p, &tx, &ty, 1e-10).unwrap(), laplacian_at(&p, &tx, &ty, 1e-10).unwrap())
+                })
+            };
+        assert_eq!(run(1), run(2));
+    }
+
+    /// Every index strictly within `r` of (qx, qy), ascending: the reference answer.
+    fn brute_force(x: &[f64], y: &[f64], qx: f64, qy: f64, r: f64) -> Vec<u32> {
+        (0..x.len()).filter(|&i| (qx - x[i]).powi(2) + (qy - y[i]).powi(2) < r * r).map(|i| i as u32).collect()
+    }
+
+    #[test]
+    fn neighbour_search_matches_brute_force_on_lattices_and_clouds() {
+        // A lattice (many shared coordinates, exact distances equal to the radius), a
+        // coincident stack and far-away outliers.
+        let (mut x, mut y) = (vec![], vec![]);
+        for i in 0..60 {
+            for j in 0..60 {
+                x.push(i as f64 * 0.1);
+                y.push(j as f64 * 0.1);
+            }
+        }
+        for _ in 0..50 {
+            x.push(1.0);
+            y.push(1.0);
+        }
+        x.extend([1e12, -3e15, 2.5]);
+        y.extend([-1e12, 7.0, 1e300]);
+        let tree = Neighbours::new(&x, &y);
+        let mut got = Vec::new();
+        let queries = [(1.0, 1.0), (0.05, 3.0), (-0.3, -0.3), (1e12, -1e12), (2.5, 1e300), (6.0, 6.0), (0.1, 0.3)];
+        for (qx, qy) in queries {
+            for rq in [0.25, 0.1, 0.1000001, 1e13] {
+                tree.within(qx, qy, rq, &mut got);
+                assert_eq!(got, brute_force(&x, &y, qx, qy, rq), "query ({qx}, {qy}) radius {rq}");
+            }
+        }
+    }
+
+    #[test]
+    fn neighbour_search_survives_what_kiddo_panics_on() {
+        // 10,000 coincident points: kiddo's KdTree panics past 32 equal coordinates.
+        let (x, y) = (vec![0.5; 10_000], vec![-0.25; 10_000]);
+        let tree = Neighbours::new(&x, &y);
+        let mut got = Vec::new();
+        tree.within(0.5, -0.25, 1e-9, &mut got);
+        assert_eq!(got, (0..10_000).collect::<Vec<u32>>());
+        tree.within(0.5 + 2e-9, -0.25, 1e-9, &mut got);
+        assert!(got.is_empty());
+
+        // An 81×81 lattice: kiddo's ImmutableKdTree panics in optimize_stems ("mid > len").
+        let h = 0.02;
+        let (mut x, mut y) = (vec![], vec![]);
+        for i in -40..=40 {
+            for j in -40..=40 {
+                x.push(i as f64 * h);
+                y.push(j as f64 * h);
+            }
+        }
+        let tree = Neighbours::new(&x, &y);
+        for k in (0..x.len()).step_by(97) {
+            for r in [h, 3.0 * h, 5.68 * h] {
+                // Queries on lattice points (ties at the radius) and between them.
+                for (qx, qy) in [(x[k], y[k]), (x[k] + 0.5 * h, y[k] - 0.3 * h)] {
+                    tree.within(qx, qy, r, &mut got);
+                    assert_eq!(got, brute_force(&x, &y, qx, qy, r), "query ({qx}, {qy}) radius {r}");
+                }
+            }
+        }
+        // An interior lattice point's neighbours within 1.5 h: itself and its 8 around it.
+        tree.within(0.0, 0.0, 1.5 * h, &mut got);
+        assert_eq!(got.len(), 9);
+
+        // The same lattice with scrambled indices (neighbours' indices far apart, as after
+        // convection), which orders the answers by sorting rather than by bitmap.
+        let n = x.len();
+        let perm: Vec<usize> = (0..n).map(|k| k * 1231 % n).collect();
+        let (xs, ys): (Vec<f64>, Vec<f64>) = perm.iter().map(|&k| (x[k], y[k])).unzip();
+        let tree = Neighbours::new(&xs, &ys);
+        for k in (0..n).step_by(89) {
+            for r in [3.0 * h, 5.68 * h, 20.0 * h] {
+                tree.within(xs[k], ys[k], r, &mut got);
+                assert_eq!(got, brute_force(&xs, &ys, xs[k], ys[k], r), "scrambled query {k} radius {r}");
+            }
+        }
+    }
+
+    #[test]
+    fn bad_input_is_a_typed_error() {
+        let p = cloud();
+        assert!(matches!(vorticity_at(&p, &[0.0], &[0.0], 0.0), Err(VpmError::InvalidOption { name: "tol", .. })));
+        assert!(matches!(vorticity_at(&p, &[f64::NAN], &[0.0], 1e-6), Err(VpmError::InvalidTarget { index: 0, .. })));
+        assert!(matches!(laplacian_at(&p, &[0.0, 1.0], &[0.0], 1e-6), Err(VpmError::LengthMismatch { .. })));
+        let empty = Particles::new();
+        assert_eq!(vorticity_at(&empty, &[0.0], &[0.0], 1e-6).unwrap(), vec![0.0]);
+    }
+}

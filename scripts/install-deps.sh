@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Install what this project needs and is missing on a Debian 12 machine. Idempotent: a
+# second run only checks. Usage: scripts/install-deps.sh [rust] [python]
+#   rust    the Rust toolchain (cargo, rustc >= 1.85) and a C compiler
+#   python  python3 with venv and pip (for the benchmark's peer and post-processing)
+set -euo pipefail
+
+want_rust=0; want_python=0
+[ $# -eq 0 ] && want_rust=1
+for a in "$@"; do
+  case "$a" in
+    rust) want_rust=1 ;;
+    python) want_python=1 ;;
+    *) echo "install-deps: unknown component '$a' (expected: rust, python)" >&2; exit 2 ;;
+  esac
+done
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+apt_updated=0
+apt_install() {
+  if [ $apt_updated -eq 0 ]; then $SUDO apt-get update -qq; apt_updated=1; fi
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq "$@" >/dev/null
+}
+have_pkg() { dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed"; }
+
+if [ $want_rust -eq 1 ]; then
+  missing=()
+  for p in gcc make pkg-config; do command -v "$p" >/dev/null 2>&1 || missing+=("$p"); done
+  [ ${#missing[@]} -gt 0 ] && { echo "install-deps: installing ${missing[*]}"; apt_install build-essential pkg-config; }
+  # Our machines carry a rustup toolchain; Debian's own cargo (1.63 in bookworm) is too old
+  # for the dependencies, and no other toolchain source is reachable from here.
+  [ -d "$HOME/.cargo/bin" ] && export PATH="$HOME/.cargo/bin:$PATH"
+  if ! command -v cargo >/dev/null 2>&1; then
+    echo "install-deps: cargo not found; trying Debian's rustc/cargo" >&2
+    apt_install cargo rustc
+  fi
+  ver=$(rustc --version | awk '{print $2}')
+  major=${ver%%.*}; rest=${ver#*.}; minor=${rest%%.*}
+  if [ "$major" -lt 1 ] || { [ "$major" -eq 1 ] && [ "$minor" -lt 85 ]; }; then
+    echo "install-deps: rustc $ver is too old (need >= 1.85; install a toolchain with rustup)" >&2
+    exit 1
+  fi
+fi
+
+if [ $want_python -eq 1 ]; then
+  command -v python3 >/dev/null 2>&1 || apt_install python3
+  python3 -c "import venv, ensurepip" 2>/dev/null || apt_install python3-venv python3-pip
+fi
+exit 0
