@@ -6,6 +6,7 @@ use crate::direct::{self, Sources};
 use crate::error::{Result, VpmError};
 use crate::{fmm, Particles};
 use nalgebra::Matrix2;
+use rayon::prelude::*;
 use std::time::Instant;
 
 /// How to sum the Biot–Savart law.
@@ -78,8 +79,7 @@ impl Induced {
     /// Split interleaved per-target values (see [`direct::components`]) into columns.
     pub(crate) fn from_interleaved(vals: &[f64], gradient: bool) -> Self {
         let nc = direct::components(gradient);
-        let m = vals.len() / nc;
-        let col = |c: usize| (0..m).map(|i| vals[i * nc + c]).collect::<Vec<f64>>();
+        let col = |c: usize| vals.par_chunks(nc).map(|t| t[c]).collect::<Vec<f64>>();
         Induced {
             u: col(0),
             v: col(1),

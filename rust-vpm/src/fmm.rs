@@ -66,12 +66,12 @@ pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bo
     let tree_seconds = t0.elapsed().as_secs_f64();
 
     let t1 = Instant::now();
-    let gamma: Vec<f64> = tree.src_order.iter().map(|&i| particles.gamma[i as usize]).collect();
+    let gamma: Vec<f64> = tree.src_order.par_iter().map(|&i| particles.gamma[i as usize]).collect();
     let src = Sources {
         x: tree.sx.clone(),
         y: tree.sy.clone(),
-        k: gamma.iter().map(|g| g * kernel::INV_2PI).collect(),
-        a: tree.src_order.iter().map(|&i| 0.5 / (particles.sigma[i as usize].powi(2))).collect(),
+        k: gamma.par_iter().map(|g| g * kernel::INV_2PI).collect(),
+        a: tree.src_order.par_iter().map(|&i| 0.5 / (particles.sigma[i as usize].powi(2))).collect(),
     };
     let binom = Binomials::new(p);
     let multipoles = upward_pass(&tree, &gamma, p, &binom);
@@ -80,10 +80,15 @@ pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bo
 
     // Back to the caller's target order.
     let nc = direct::components(gradient);
-    let mut vals = vec![0.0; tx.len() * nc];
+    let mut sorted_index = vec![0u32; tx.len()];
     for (k, &orig) in tree.tgt_order.iter().enumerate() {
-        vals[orig as usize * nc..(orig as usize + 1) * nc].copy_from_slice(&sorted[k * nc..(k + 1) * nc]);
+        sorted_index[orig as usize] = k as u32;
     }
+    let mut vals = vec![0.0; tx.len() * nc];
+    vals.par_chunks_mut(nc).zip(sorted_index.par_iter()).for_each(|(o, &k)| {
+        let k = k as usize;
+        o.copy_from_slice(&sorted[k * nc..(k + 1) * nc]);
+    });
     Evaluation {
         induced: Induced::from_interleaved(&vals, gradient),
         method: MethodUsed::Fmm { order: p },

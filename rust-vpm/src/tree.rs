@@ -27,6 +27,9 @@ use std::ops::Range;
 /// Deepest level: Morton codes carry 30 bits per axis.
 pub const MAX_LEVEL: u32 = 30;
 
+/// Near pairs with at most this many sources are not split further (see `classify`).
+const FEW_SOURCES: usize = 4;
+
 /// Sentinel for "no box".
 pub const NONE: u32 = u32::MAX;
 
@@ -237,7 +240,7 @@ impl Tree {
         let tkeys = morton(tx, ty);
         let src_order: Vec<u32> = skeys.iter().map(|k| k.1).collect();
         let tgt_order: Vec<u32> = tkeys.iter().map(|k| k.1).collect();
-        let gather = |v: &[f64], ord: &[u32]| -> Vec<f64> { ord.iter().map(|&i| v[i as usize]).collect() };
+        let gather = |v: &[f64], ord: &[u32]| -> Vec<f64> { ord.par_iter().map(|&i| v[i as usize]).collect() };
         let (ssx, ssy) = (gather(sx, &src_order), gather(sy, &src_order));
         let (stx, sty) = (gather(tx, &tgt_order), gather(ty, &tgt_order));
 
@@ -331,15 +334,24 @@ impl Tree {
         // Bounding boxes bottom-up: leaves from their points, parents as the union of their
         // children, so each point is visited once rather than once per level.
         for level in levels.iter().rev() {
-            for b in level.clone() {
-                let bx = &boxes[b];
-                let (s, t) = if bx.is_leaf() {
-                    (bbox(&ssx[bx.src.clone()], &ssy[bx.src.clone()]), bbox(&stx[bx.tgt.clone()], &sty[bx.tgt.clone()]))
-                } else {
-                    bx.children().fold((EMPTY_BBOX, EMPTY_BBOX), |(s, t), c| {
-                        (union(&s, &boxes[c].src_bbox), union(&t, &boxes[c].tgt_bbox))
-                    })
-                };
+            let bbs: Vec<([f64; 4], [f64; 4])> = level
+                .clone()
+                .into_par_iter()
+                .map(|b| {
+                    let bx = &boxes[b];
+                    if bx.is_leaf() {
+                        (
+                            bbox(&ssx[bx.src.clone()], &ssy[bx.src.clone()]),
+                            bbox(&stx[bx.tgt.clone()], &sty[bx.tgt.clone()]),
+                        )
+                    } else {
+                        bx.children().fold((EMPTY_BBOX, EMPTY_BBOX), |(s, t), c| {
+                            (union(&s, &boxes[c].src_bbox), union(&t, &boxes[c].tgt_bbox))
+                        })
+                    }
+                })
+                .collect();
+            for (b, (s, t)) in level.clone().zip(bbs) {
                 boxes[b].src_bbox = s;
                 boxes[b].tgt_bbox = t;
             }
@@ -479,23 +491,37 @@ impl Tree {
                 out
             })
             .collect();
-        // Scatter to the target boxes and sort every list, so the summation order, hence the
-        // result, does not depend on how the pairs were found.
-        let mut lists: [Vec<Vec<u32>>; 4] = std::array::from_fn(|_| vec![Vec::new(); nb]);
-        for (t, c, op) in pairs.into_iter().flatten() {
-            let k = match op {
-                FarOp::Direct => 0,
-                FarOp::M2l => 1,
-                FarOp::P2l => 2,
-                FarOp::M2p => 3,
-            };
-            lists[k][t as usize].push(c);
+        // Pairs go to their target boxes, found anywhere below the box that produced them:
+        // pack (target, operation, source) into one key and sort, which groups them by target
+        // and orders every list, so the summation order does not depend on the threads.
+        let mut keys: Vec<u64> = pairs
+            .into_par_iter()
+            .flat_map_iter(|v| {
+                v.into_iter().map(|(t, c, op)| {
+                    let k = match op {
+                        FarOp::Direct => 0u64,
+                        FarOp::M2l => 1,
+                        FarOp::P2l => 2,
+                        FarOp::M2p => 3,
+                    };
+                    ((t as u64) << 34) | (k << 32) | c as u64
+                })
+            })
+            .collect();
+        keys.par_sort_unstable();
+        keys.dedup();
+        let mut lists: [Lists; 4] = std::array::from_fn(|_| Lists { offsets: vec![0; nb + 1], items: Vec::new() });
+        for &key in &keys {
+            let (t, k, c) = ((key >> 34) as usize, ((key >> 32) & 3) as usize, key as u32);
+            lists[k].items.push(c);
+            lists[k].offsets[t + 1] += 1;
         }
-        lists.par_iter_mut().flatten().for_each(|l| {
-            l.sort_unstable();
-            l.dedup();
-        });
-        let [direct, m2l, p2l, m2p] = lists.map(Lists::from_nested);
+        for l in lists.iter_mut() {
+            for b in 0..nb {
+                l.offsets[b + 1] += l.offsets[b];
+            }
+        }
+        let [direct, m2l, p2l, m2p] = lists;
         InteractionLists { direct, m2l, p2l, m2p }
     }
 
@@ -520,6 +546,13 @@ impl Tree {
                 std::cmp::Ordering::Greater => &[FarOp::P2l, FarOp::Direct],
             };
             out.push((t as u32, c as u32, cheapest(ns, nt, p, allowed)));
+            return;
+        }
+        // A handful of sources is summed directly as it is: splitting the pair further
+        // would only multiply list entries, and the leaf pass already sends the sources
+        // beyond r_cut of each target block to the cheap point-vortex kernel.
+        if ns <= FEW_SOURCES {
+            out.push((t as u32, c as u32, FarOp::Direct));
             return;
         }
         match (bt.is_leaf(), bc.is_leaf()) {
