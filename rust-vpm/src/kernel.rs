@@ -72,6 +72,52 @@ pub fn exp_neg(x: f64) -> f64 {
     p * scale
 }
 
+/// 1 − e^(−q) for q ≥ 0 to full relative precision, also as q → 0 where the difference
+/// cancels: with e^(−q) = 2^k (1 + p₁), p₁ = e^r − 1 a polynomial without constant term,
+/// 1 − e^(−q) = (1 − 2^k) − 2^k p₁, exact in its first term. Branch-free, like [`exp_neg`].
+#[inline(always)]
+pub fn one_minus_exp_neg(q: f64) -> f64 {
+    const LOG2E: f64 = std::f64::consts::LOG2_E;
+    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
+    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let x = -q.min(700.0);
+    let t = x.mul_add(LOG2E, MAGIC);
+    let k = t - MAGIC;
+    let r = k.mul_add(-LN2_LO, k.mul_add(-LN2_HI, x));
+    // p₁ = r · Σ_{i<12} r^i/(i+1)!, by Estrin's scheme.
+    const C: [f64; 12] = [
+        1.0,
+        0.5,
+        1.0 / 6.0,
+        1.0 / 24.0,
+        1.0 / 120.0,
+        1.0 / 720.0,
+        1.0 / 5_040.0,
+        1.0 / 40_320.0,
+        1.0 / 362_880.0,
+        1.0 / 3_628_800.0,
+        1.0 / 39_916_800.0,
+        1.0 / 479_001_600.0,
+    ];
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let r8 = r4 * r4;
+    let a0 = C[1].mul_add(r, C[0]);
+    let a1 = C[3].mul_add(r, C[2]);
+    let a2 = C[5].mul_add(r, C[4]);
+    let a3 = C[7].mul_add(r, C[6]);
+    let a4 = C[9].mul_add(r, C[8]);
+    let a5 = C[11].mul_add(r, C[10]);
+    let b0 = a1.mul_add(r2, a0);
+    let b1 = a3.mul_add(r2, a2);
+    let b2 = a5.mul_add(r2, a4);
+    let c0 = b1.mul_add(r4, b0);
+    let p1 = r * b2.mul_add(r8, c0);
+    let s = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
+    (-s).mul_add(p1, 1.0 - s)
+}
+
 /// F(r²) = (1 − e^(−q))/r² with q = a r², a = 1/(2σ²) (Eq. 9 with the kernel of Eq. 6).
 /// Returns (F, e^(−q)).
 #[inline(always)]
@@ -83,7 +129,8 @@ pub fn f_of_r2(r2: f64, a: f64) -> (f64, f64) {
     (if q < SERIES_Q { series } else { closed }, g)
 }
 
-/// F(r²) and its derivative F'(r²) = dF/d(r²) = (a e^(−q) − F)/r², both with series near 0.
+/// F(r²) and its derivative F'(r²) = dF/d(r²) = (a e^(−q) − F)/r², both with series near 0:
+/// the precise (slower) reference for the branch-free forms used by the summation kernels.
 #[inline(always)]
 pub fn f_and_df_of_r2(r2: f64, a: f64) -> (f64, f64, f64) {
     let q = r2 * a;
@@ -101,16 +148,31 @@ pub fn f_and_df_of_r2(r2: f64, a: f64) -> (f64, f64, f64) {
 /// k = Γ/(2π) and a = 1/(2σ²) (Eq. 9).
 #[inline(always)]
 pub fn velocity(dx: f64, dy: f64, k: f64, a: f64) -> (f64, f64) {
-    let (f, _) = f_of_r2(dx * dx + dy * dy, a);
+    // F = (1 − e^(−q))/r², accurate down to r → 0 without a series switch; at r = 0 the
+    // guard gives F = 0 instead of its limit a, which is harmless as dx = dy = 0 there.
+    let r2 = dx * dx + dy * dy;
+    let f = one_minus_exp_neg(a * r2) / r2.max(f64::MIN_POSITIVE);
     (-k * dy * f, k * dx * f)
 }
 
 /// Velocity and velocity gradient induced by one particle:
 /// returns (u, v, ∂u/∂x, ∂u/∂y, ∂v/∂x, ∂v/∂y). Differentiating u = k(−dy, dx)F(r²):
 /// ∂u/∂x = −2k dx dy F', ∂u/∂y = −k(F + 2dy² F'), ∂v/∂x = k(F + 2dx² F'), ∂v/∂y = 2k dx dy F'.
+///
+/// F' = (a e^(−q) − F)/r² cancels as r → 0, but only its products with dx², dy², dx·dy
+/// (all ≤ r²) are used, and those keep an absolute error of order k·a·ε_mach, a round-off
+/// of the gradient's own size k·a near the core. At r = 0 the result is the limit, solid-body
+/// rotation at rate k·a. Valid for σ > 1e-140 m.
 #[inline(always)]
 pub fn velocity_gradient(dx: f64, dy: f64, k: f64, a: f64) -> [f64; 6] {
-    let (f, df, _) = f_and_df_of_r2(dx * dx + dy * dy, a);
+    // The tiny offset makes r = 0 take the limits without a branch: F = q/r² → a, and F'
+    // stays finite (|F'| ≤ a·ε_mach/TINY) where it is multiplied by dx = dy = 0.
+    const TINY: f64 = 1e-300;
+    let r2 = dx * dx + dy * dy + TINY;
+    let omg = one_minus_exp_neg(a * r2);
+    let inv_r2 = 1.0 / r2;
+    let f = omg * inv_r2;
+    let df = (a * (1.0 - omg) - f) * inv_r2;
     let kdf2 = 2.0 * k * df;
     [-k * dy * f, k * dx * f, -kdf2 * dx * dy, -k * f - kdf2 * dy * dy, k * f + kdf2 * dx * dx, kdf2 * dx * dy]
 }
@@ -165,6 +227,22 @@ mod tests {
     }
 
     #[test]
+    fn one_minus_exp_neg_is_accurate_near_zero_and_far() {
+        let mut worst: f64 = 0.0;
+        for i in 0..100_000 {
+            let q = 1e-12 * 1.0003f64.powi(i);
+            if q > 700.0 {
+                break;
+            }
+            let want = -(-q).exp_m1();
+            worst = worst.max(((one_minus_exp_neg(q) - want) / want).abs());
+        }
+        assert!(worst < 1.5e-15, "worst relative error {worst}");
+        assert_eq!(one_minus_exp_neg(0.0), 0.0);
+        assert_eq!(one_minus_exp_neg(1e6), 1.0);
+    }
+
+    #[test]
     fn velocity_matches_closed_form_and_has_finite_limit() {
         let (k, sigma) = (0.3, 0.2);
         let a = 1.0 / (2.0 * sigma * sigma);
@@ -208,6 +286,41 @@ mod tests {
             assert!((g[2] + g[5]).abs() < 1e-12 * (1.0 + g[2].abs()));
             let curl = g[4] - g[3];
             assert!((curl - vorticity(x, y, k, a)).abs() < 1e-10 * (1.0 + curl.abs()));
+        }
+    }
+
+    /// The branch-free gradient against the series/closed-form pair f_and_df_of_r2, from
+    /// far outside the core down to r = 1e-12 σ and r = 0.
+    #[test]
+    fn gradient_is_accurate_near_the_particle() {
+        let (k, sigma) = (0.8, 0.3);
+        let a = 0.5 / (sigma * sigma);
+        let mut worst: f64 = 0.0;
+        for i in 0..2000 {
+            let r = sigma * 1e-12 * 1.02f64.powi(i);
+            if r > 20.0 * sigma {
+                break;
+            }
+            let (dx, dy) = (r * 0.6, -r * 0.8);
+            let (f, df, _) = f_and_df_of_r2(r * r, a);
+            let kdf2 = 2.0 * k * df;
+            let want = [
+                -k * dy * f,
+                k * dx * f,
+                -kdf2 * dx * dy,
+                -k * f - kdf2 * dy * dy,
+                k * f + kdf2 * dx * dx,
+                kdf2 * dx * dy,
+            ];
+            let got = velocity_gradient(dx, dy, k, a);
+            for c in 2..6 {
+                worst = worst.max((got[c] - want[c]).abs() / (k * a));
+            }
+        }
+        assert!(worst < 1e-13, "worst error {worst} of k·a");
+        let g = velocity_gradient(0.0, 0.0, k, a);
+        for (got, want) in g.iter().zip([0.0, 0.0, 0.0, -k * a, k * a, 0.0]) {
+            assert!((got - want).abs() <= 1e-15 * k * a, "{g:?}");
         }
     }
 
