@@ -211,6 +211,63 @@ pub fn bbox_distance(a: &[f64; 4], b: &[f64; 4]) -> f64 {
     (dx * dx + dy * dy).sqrt()
 }
 
+/// The children of box `bx` (index `b`, at `level`), or none if it stays a leaf: it holds
+/// at most `leaf_capacity` points, is at [`MAX_LEVEL`], or all its points share one finest
+/// cell, where splitting cannot separate them.
+fn split_box(
+    bx: &TreeBox,
+    b: usize,
+    level: u32,
+    leaf_capacity: usize,
+    skeys: &[(u64, u32)],
+    tkeys: &[(u64, u32)],
+) -> Vec<TreeBox> {
+    if bx.src.len() + bx.tgt.len() <= leaf_capacity || level >= MAX_LEVEL {
+        return Vec::new();
+    }
+    let codes = |keys: &[(u64, u32)], r: &Range<usize>| (!r.is_empty()).then(|| (keys[r.start].0, keys[r.end - 1].0));
+    let (cs, ct) = (codes(skeys, &bx.src), codes(tkeys, &bx.tgt));
+    let lo = cs.map(|c| c.0).into_iter().chain(ct.map(|c| c.0)).min();
+    let hi = cs.map(|c| c.1).into_iter().chain(ct.map(|c| c.1)).max();
+    if lo == hi {
+        return Vec::new();
+    }
+    let child_level = level + 1;
+    let split = |keys: &[(u64, u32)], r: &Range<usize>| -> [Range<usize>; 4] {
+        let s = &keys[r.clone()];
+        let mut cuts = [0usize; 5];
+        for q in 1..4u64 {
+            cuts[q as usize] = s.partition_point(|k| quadrant(k.0, child_level) < q);
+        }
+        cuts[4] = s.len();
+        std::array::from_fn(|q| r.start + cuts[q]..r.start + cuts[q + 1])
+    };
+    let sr = split(skeys, &bx.src);
+    let tr = split(tkeys, &bx.tgt);
+    let h = 0.5 * bx.half;
+    (0..4)
+        .filter(|&q| !(sr[q].is_empty() && tr[q].is_empty()))
+        .map(|q| {
+            let (qx, qy) = ((q & 1) as u32, (q >> 1) as u32);
+            TreeBox {
+                level: child_level,
+                ix: 2 * bx.ix + qx,
+                iy: 2 * bx.iy + qy,
+                cx: bx.cx + if qx == 1 { h } else { -h },
+                cy: bx.cy + if qy == 1 { h } else { -h },
+                half: h,
+                parent: b as u32,
+                first_child: NONE,
+                n_children: 0,
+                src_bbox: EMPTY_BBOX,
+                tgt_bbox: EMPTY_BBOX,
+                src: sr[q].clone(),
+                tgt: tr[q].clone(),
+            }
+        })
+        .collect()
+}
+
 impl Tree {
     /// Build the tree over sources (sx, sy) and targets (tx, ty).
     pub fn build(sx: &[f64], sy: &[f64], tx: &[f64], ty: &[f64], leaf_capacity: usize) -> Tree {
@@ -237,12 +294,15 @@ impl Tree {
             keys
         };
         let skeys = morton(sx, sy);
-        let tkeys = morton(tx, ty);
+        // Particles acting on themselves: one sort serves both sets.
+        let same = std::ptr::eq(sx, tx) && std::ptr::eq(sy, ty);
+        let tkeys = if same { skeys.clone() } else { morton(tx, ty) };
         let src_order: Vec<u32> = skeys.iter().map(|k| k.1).collect();
         let tgt_order: Vec<u32> = tkeys.iter().map(|k| k.1).collect();
         let gather = |v: &[f64], ord: &[u32]| -> Vec<f64> { ord.par_iter().map(|&i| v[i as usize]).collect() };
         let (ssx, ssy) = (gather(sx, &src_order), gather(sy, &src_order));
-        let (stx, sty) = (gather(tx, &tgt_order), gather(ty, &tgt_order));
+        let (stx, sty) =
+            if same { (ssx.clone(), ssy.clone()) } else { (gather(tx, &tgt_order), gather(ty, &tgt_order)) };
 
         let mut boxes = vec![TreeBox {
             level: 0,
@@ -265,65 +325,20 @@ impl Tree {
         loop {
             let range = levels[level as usize].clone();
             let start = boxes.len();
-            for b in range {
-                let bx = boxes[b].clone();
-                let count = bx.src.len() + bx.tgt.len();
-                if count <= leaf_capacity || level >= MAX_LEVEL {
+            // Children of every box of this level, found in parallel (binary searches on the
+            // sorted codes), then appended in box order so the layout is thread-independent.
+            let children: Vec<Vec<TreeBox>> = range
+                .clone()
+                .into_par_iter()
+                .map(|b| split_box(&boxes[b], b, level, leaf_capacity, &skeys, &tkeys))
+                .collect();
+            for (b, kids) in range.zip(children) {
+                if kids.is_empty() {
                     continue;
                 }
-                // All points on one finest cell: splitting cannot separate them.
-                let codes = |keys: &[(u64, u32)], r: &Range<usize>| {
-                    if r.is_empty() {
-                        None
-                    } else {
-                        Some((keys[r.start].0, keys[r.end - 1].0))
-                    }
-                };
-                let (cs, ct) = (codes(&skeys, &bx.src), codes(&tkeys, &bx.tgt));
-                let lo = cs.map(|c| c.0).into_iter().chain(ct.map(|c| c.0)).min();
-                let hi = cs.map(|c| c.1).into_iter().chain(ct.map(|c| c.1)).max();
-                if lo == hi {
-                    continue;
-                }
-                let child_level = level + 1;
-                let split = |keys: &[(u64, u32)], r: &Range<usize>| -> [Range<usize>; 4] {
-                    let s = &keys[r.clone()];
-                    let mut cuts = [0usize; 5];
-                    for q in 1..4u64 {
-                        cuts[q as usize] = s.partition_point(|k| quadrant(k.0, child_level) < q);
-                    }
-                    cuts[4] = s.len();
-                    std::array::from_fn(|q| r.start + cuts[q]..r.start + cuts[q + 1])
-                };
-                let sr = split(&skeys, &bx.src);
-                let tr = split(&tkeys, &bx.tgt);
-                let first = boxes.len() as u32;
-                let mut n = 0;
-                for q in 0..4 {
-                    if sr[q].is_empty() && tr[q].is_empty() {
-                        continue;
-                    }
-                    let (qx, qy) = ((q & 1) as u32, (q >> 1) as u32);
-                    let h = 0.5 * bx.half;
-                    boxes.push(TreeBox {
-                        level: child_level,
-                        ix: 2 * bx.ix + qx,
-                        iy: 2 * bx.iy + qy,
-                        cx: bx.cx + if qx == 1 { h } else { -h },
-                        cy: bx.cy + if qy == 1 { h } else { -h },
-                        half: h,
-                        parent: b as u32,
-                        first_child: NONE,
-                        n_children: 0,
-                        src_bbox: EMPTY_BBOX,
-                        tgt_bbox: EMPTY_BBOX,
-                        src: sr[q].clone(),
-                        tgt: tr[q].clone(),
-                    });
-                    n += 1;
-                }
-                boxes[b].first_child = first;
-                boxes[b].n_children = n;
+                boxes[b].first_child = boxes.len() as u32;
+                boxes[b].n_children = kids.len() as u32;
+                boxes.extend(kids);
             }
             if boxes.len() == start {
                 break;
@@ -510,17 +525,12 @@ impl Tree {
             .collect();
         keys.par_sort_unstable();
         keys.dedup();
-        let mut lists: [Lists; 4] = std::array::from_fn(|_| Lists { offsets: vec![0; nb + 1], items: Vec::new() });
-        for &key in &keys {
-            let (t, k, c) = ((key >> 34) as usize, ((key >> 32) & 3) as usize, key as u32);
-            lists[k].items.push(c);
-            lists[k].offsets[t + 1] += 1;
-        }
-        for l in lists.iter_mut() {
-            for b in 0..nb {
-                l.offsets[b + 1] += l.offsets[b];
-            }
-        }
+        let lists: [Lists; 4] = std::array::from_fn(|k| {
+            let of_kind: Vec<u64> = keys.par_iter().copied().filter(|key| ((key >> 32) & 3) as usize == k).collect();
+            let offsets =
+                (0..=nb).into_par_iter().map(|b| of_kind.partition_point(|key| ((key >> 34) as usize) < b)).collect();
+            Lists { offsets, items: of_kind.par_iter().map(|&key| key as u32).collect() }
+        });
         let [direct, m2l, p2l, m2p] = lists;
         InteractionLists { direct, m2l, p2l, m2p }
     }
