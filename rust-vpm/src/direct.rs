@@ -169,7 +169,8 @@ pub struct SplitScratch {
 }
 
 impl Sources {
-    fn clear(&mut self) {
+    /// Empty the set, keeping its allocations.
+    pub fn clear(&mut self) {
         self.x.clear();
         self.y.clear();
         self.k.clear();

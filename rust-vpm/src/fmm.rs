@@ -199,7 +199,7 @@ fn leaf_pass(
         (0..tree.boxes.len()).filter(|&b| tree.boxes[b].is_leaf() && !tree.boxes[b].tgt.is_empty()).collect();
     let per_leaf: Vec<Vec<f64>> = leaves
         .par_iter()
-        .map_init(direct::SplitScratch::default, |scratch, &b| {
+        .map_init(<(direct::SplitScratch, Sources)>::default, |(scratch, near), &b| {
             let bx = &tree.boxes[b];
             let (tx, ty) = (&tree.tx[bx.tgt.clone()], &tree.ty[bx.tgt.clone()]);
             let mut vals = vec![0.0; tx.len() * nc];
@@ -218,7 +218,7 @@ fn leaf_pass(
                 a = tree.boxes[a].parent as usize;
             }
             runs.sort_unstable_by_key(|r| r.start);
-            let mut near = Sources::default();
+            near.clear();
             for r in runs {
                 near.x.extend_from_slice(&src.x[r.clone()]);
                 near.y.extend_from_slice(&src.y[r.clone()]);
