@@ -41,4 +41,11 @@ fi
 
 cargo build --release -p rust-vpm >&2
 TARGET_DIR="${CARGO_TARGET_DIR:-$REPO/target}"
+
+# The machine's own ceiling for the direct path: the same sum as a plain C loop.
+if command -v gcc >/dev/null 2>&1; then
+    mkdir -p "$TARGET_DIR"
+    gcc -O3 -march=native -ffast-math -o "$TARGET_DIR/direct_reference" bench/direct_reference.c -lm &&
+        "$TARGET_DIR/direct_reference" >&2
+fi
 exec "$TARGET_DIR/release/vpm" bench "${peer_args[@]}" "${args[@]}"
