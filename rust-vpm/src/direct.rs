@@ -75,12 +75,7 @@ pub fn p2p(src: SourceSlice<'_>, tx: &[f64], ty: &[f64], gradient: bool, out: &m
     debug_assert_eq!(out.len(), tx.len() * nc);
     let mut start = 0;
     while start < tx.len() {
-        let n = (tx.len() - start).min(LANES);
-        // Pad a short block with the last target: its results are computed and discarded.
-        let mut bx = [tx[start + n - 1]; LANES];
-        let mut by = [ty[start + n - 1]; LANES];
-        bx[..n].copy_from_slice(&tx[start..start + n]);
-        by[..n].copy_from_slice(&ty[start..start + n]);
+        let (n, bx, by) = load_block(tx, ty, start);
         let o = &mut out[start * nc..(start + n) * nc];
         if gradient {
             let acc = block_gradient(src, &bx, &by);
@@ -118,11 +113,7 @@ pub fn p2p_split(
     let r2_cut = r_cut * r_cut;
     let mut start = 0;
     while start < tx.len() {
-        let n = (tx.len() - start).min(LANES);
-        let mut bx = [tx[start + n - 1]; LANES];
-        let mut by = [ty[start + n - 1]; LANES];
-        bx[..n].copy_from_slice(&tx[start..start + n]);
-        by[..n].copy_from_slice(&ty[start..start + n]);
+        let (n, bx, by) = load_block(tx, ty, start);
         let (x0, x1) =
             (bx.iter().copied().fold(f64::INFINITY, f64::min), bx.iter().copied().fold(f64::NEG_INFINITY, f64::max));
         let (y0, y1) =
@@ -176,6 +167,18 @@ impl Sources {
         self.k.clear();
         self.a.clear();
     }
+}
+
+/// The block of up to [`LANES`] targets from `start`: its size and coordinates, a short
+/// block padded with its last target (whose extra results are computed and discarded).
+#[inline(always)]
+fn load_block(tx: &[f64], ty: &[f64], start: usize) -> (usize, [f64; LANES], [f64; LANES]) {
+    let n = (tx.len() - start).min(LANES);
+    let mut bx = [tx[start + n - 1]; LANES];
+    let mut by = [ty[start + n - 1]; LANES];
+    bx[..n].copy_from_slice(&tx[start..start + n]);
+    by[..n].copy_from_slice(&ty[start..start + n]);
+    (n, bx, by)
 }
 
 #[inline(always)]

@@ -20,72 +20,20 @@ pub const INV_2PI: f64 = 0.5 * std::f64::consts::FRAC_1_PI;
 /// below q⁴/120 < 1e-14 relative.
 const SERIES_Q: f64 = 1e-3;
 
-/// exp(x) for x ≤ 0, accurate to about 2 ulp, written without calls or branches so that
-/// loops using it vectorise. Arguments below −700 are clamped: the result (~1e-304) is
-/// then negligible and the clamp avoids glibc-style slow paths for subnormal results.
+/// e^(−q) split as 2^k · (1 + p₁) for q ≥ 0, the shared core of [`exp_neg`] and
+/// [`one_minus_exp_neg`]: k = round(−q/ln 2) (Cody–Waite reduction to |r| ≤ ln2/2) and
+/// p₁ = e^r − 1 by its Taylor polynomial of degree 12 (truncation < 2e-16 relative), by
+/// Estrin's scheme — four dependent FMA levels instead of Horner's twelve, so the kernel
+/// loops are not bound by FMA latency. Arguments beyond 700 are clamped: the result
+/// (~1e-304) is then negligible and the clamp avoids slow paths for subnormal results.
+/// Written without calls or branches so that loops using it vectorise.
 #[inline(always)]
-pub fn exp_neg(x: f64) -> f64 {
+fn exp_neg_split(q: f64) -> (f64, f64) {
     const LOG2E: f64 = std::f64::consts::LOG2_E;
     const LN2_HI: f64 = 6.931_471_803_691_238e-1;
     const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     // 1.5·2^52: adding it rounds to an integer and leaves that integer in the low mantissa bits.
     const MAGIC: f64 = 6_755_399_441_055_744.0;
-    let x = x.clamp(-700.0, 0.0);
-    let t = x.mul_add(LOG2E, MAGIC);
-    let k = t - MAGIC;
-    let r = k.mul_add(-LN2_LO, k.mul_add(-LN2_HI, x));
-    // Taylor polynomial of e^r on |r| ≤ ln2/2, degree 12 (truncation < 2e-16 relative),
-    // by Estrin's scheme: four dependent FMA levels instead of Horner's twelve, so the
-    // kernel loops are not bound by FMA latency.
-    const C: [f64; 13] = [
-        1.0,
-        1.0,
-        0.5,
-        1.0 / 6.0,
-        1.0 / 24.0,
-        1.0 / 120.0,
-        1.0 / 720.0,
-        1.0 / 5_040.0,
-        1.0 / 40_320.0,
-        1.0 / 362_880.0,
-        1.0 / 3_628_800.0,
-        1.0 / 39_916_800.0,
-        1.0 / 479_001_600.0,
-    ];
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let r8 = r4 * r4;
-    let a0 = C[1].mul_add(r, C[0]);
-    let a1 = C[3].mul_add(r, C[2]);
-    let a2 = C[5].mul_add(r, C[4]);
-    let a3 = C[7].mul_add(r, C[6]);
-    let a4 = C[9].mul_add(r, C[8]);
-    let a5 = C[11].mul_add(r, C[10]);
-    let b0 = a1.mul_add(r2, a0);
-    let b1 = a3.mul_add(r2, a2);
-    let b2 = a5.mul_add(r2, a4);
-    let c0 = b1.mul_add(r4, b0);
-    let c1 = C[12].mul_add(r4, b2);
-    let p = c1.mul_add(r8, c0);
-    // 2^k from the integer left in t's mantissa: (k + 1023) into the exponent field.
-    let scale = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
-    p * scale
-}
-
-/// 1 − e^(−q) for q ≥ 0 to full relative precision, also as q → 0 where the difference
-/// cancels: with e^(−q) = 2^k (1 + p₁), p₁ = e^r − 1 a polynomial without constant term,
-/// 1 − e^(−q) = (1 − 2^k) − 2^k p₁, exact in its first term. Branch-free, like [`exp_neg`].
-#[inline(always)]
-pub fn one_minus_exp_neg(q: f64) -> f64 {
-    const LOG2E: f64 = std::f64::consts::LOG2_E;
-    const LN2_HI: f64 = 6.931_471_803_691_238e-1;
-    const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
-    const MAGIC: f64 = 6_755_399_441_055_744.0;
-    let x = -q.min(700.0);
-    let t = x.mul_add(LOG2E, MAGIC);
-    let k = t - MAGIC;
-    let r = k.mul_add(-LN2_LO, k.mul_add(-LN2_HI, x));
-    // p₁ = r · Σ_{i<12} r^i/(i+1)!, by Estrin's scheme.
     const C: [f64; 12] = [
         1.0,
         0.5,
@@ -100,6 +48,11 @@ pub fn one_minus_exp_neg(q: f64) -> f64 {
         1.0 / 39_916_800.0,
         1.0 / 479_001_600.0,
     ];
+    let x = -q.min(700.0);
+    let t = x.mul_add(LOG2E, MAGIC);
+    let k = t - MAGIC;
+    let r = k.mul_add(-LN2_LO, k.mul_add(-LN2_HI, x));
+    // p₁ = r · Σ_{i<12} r^i/(i+1)!
     let r2 = r * r;
     let r4 = r2 * r2;
     let r8 = r4 * r4;
@@ -114,7 +67,24 @@ pub fn one_minus_exp_neg(q: f64) -> f64 {
     let b2 = a5.mul_add(r2, a4);
     let c0 = b1.mul_add(r4, b0);
     let p1 = r * b2.mul_add(r8, c0);
+    // 2^k from the integer left in t's mantissa: (k + 1023) into the exponent field.
     let s = f64::from_bits(t.to_bits().wrapping_add(1023) << 52);
+    (s, p1)
+}
+
+/// exp(x) for x ≤ 0, accurate to about 2 ulp (positive x is treated as 0).
+#[inline(always)]
+pub fn exp_neg(x: f64) -> f64 {
+    let (s, p1) = exp_neg_split(-x.min(0.0));
+    s.mul_add(p1, s)
+}
+
+/// 1 − e^(−q) for q ≥ 0 to full relative precision, also as q → 0 where the difference
+/// cancels: with e^(−q) = 2^k (1 + p₁), 1 − e^(−q) = (1 − 2^k) − 2^k p₁, exact in its first
+/// term. Branch-free, like [`exp_neg`].
+#[inline(always)]
+pub fn one_minus_exp_neg(q: f64) -> f64 {
+    let (s, p1) = exp_neg_split(q);
     (-s).mul_add(p1, 1.0 - s)
 }
 
