@@ -84,16 +84,18 @@ pub fn p2m(x: &[f64], y: &[f64], gamma: &[f64], cx: f64, cy: f64, rho: f64, m: &
     }
 }
 
+/// d⁰, d¹, …, d^(p−1).
+fn powers(d: C64, p: usize) -> Vec<C64> {
+    std::iter::successors(Some(C64::new(1.0, 0.0)), |&x| Some(x * d)).take(p).collect()
+}
+
 /// M2M: shift a child multipole (centre zc, scale ρc) to its parent (zp, ρp), adding to `mp`.
 /// a_k(parent) = Σ_{m≤k} C(k, m) a_m (z_c − z_p)^(k−m).
 pub fn m2m(mc: &[C64], zc: C64, rho_c: f64, mp: &mut [C64], zp: C64, rho_p: f64, binom: &Binomials) {
     let p = mc.len();
     let d = (zc - zp) / rho_p;
     let r = rho_c / rho_p;
-    let mut dpow = vec![C64::new(1.0, 0.0); p];
-    for k in 1..p {
-        dpow[k] = dpow[k - 1] * d;
-    }
+    let dpow = powers(d, p);
     let mut rpow = 1.0;
     let scaled: Vec<C64> = mc
         .iter()
@@ -179,10 +181,7 @@ pub fn l2l(lp: &[C64], zp: C64, rho_p: f64, lc: &mut [C64], zc: C64, rho_c: f64,
     let p = lp.len();
     let d = (zc - zp) / rho_p;
     let r = rho_c / rho_p;
-    let mut dpow = vec![C64::new(1.0, 0.0); p];
-    for k in 1..p {
-        dpow[k] = dpow[k - 1] * d;
-    }
+    let dpow = powers(d, p);
     let mut rpow = 1.0;
     for mm in 0..p {
         let mut acc = C64::new(0.0, 0.0);

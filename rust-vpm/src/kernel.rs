@@ -88,17 +88,6 @@ pub fn one_minus_exp_neg(q: f64) -> f64 {
     (-s).mul_add(p1, 1.0 - s)
 }
 
-/// F(r²) = (1 − e^(−q))/r² with q = a r², a = 1/(2σ²) (Eq. 9 with the kernel of Eq. 6).
-/// Returns (F, e^(−q)).
-#[inline(always)]
-pub fn f_of_r2(r2: f64, a: f64) -> (f64, f64) {
-    let q = r2 * a;
-    let g = exp_neg(-q);
-    let series = a * (1.0 - q * (0.5 - q * (1.0 / 6.0 - q * (1.0 / 24.0))));
-    let closed = (1.0 - g) / r2;
-    (if q < SERIES_Q { series } else { closed }, g)
-}
-
 /// F(r²) and its derivative F'(r²) = dF/d(r²) = (a e^(−q) − F)/r², both with series near 0:
 /// the precise (slower) reference for the branch-free forms used by the summation kernels.
 #[inline(always)]
