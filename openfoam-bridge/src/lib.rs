@@ -1,5 +1,713 @@
-//! C ABI of rust-vpm (placeholder while the API is written).
+//! C ABI of rust-vpm for the OpenFOAM split-velocity solvers; the declarations are in
+//! `include/vpm_bridge.h`, which documents every call.
+//!
+//! Conventions: every call returns [`VPM_OK`] or an error status, and on error leaves a
+//! message naming what and where in a thread-local buffer read by [`vpm_last_error`].
+//! Every body runs under `catch_unwind`, so a Rust panic becomes [`VPM_PANIC`] and never
+//! unwinds into C++. Arrays are plain `double*` of the stated length, owned by the caller.
+//!
+//! This is the only module of the project with `unsafe`: raw pointers from C.
+
+use rust_vpm::split_velocity::{PointSet, SegmentSet, Wants};
+use rust_vpm::{io, Coupler, CouplingConfig, ExternalVelocity, Particles, VpmError};
+use std::cell::RefCell;
+use std::ffi::{c_char, c_int, c_uchar, c_void, CStr, CString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+use std::sync::Mutex;
+
+/// Success.
+pub const VPM_OK: c_int = 0;
+/// Bad input or a failed computation; see [`vpm_last_error`].
+pub const VPM_ERROR: c_int = 1;
+/// A bug: a Rust panic was caught at the boundary; see [`vpm_last_error`].
+pub const VPM_PANIC: c_int = 2;
+
+/// Bits of `wants` in [`vpm_point_set_create`].
+pub const VPM_WANT_GRADIENT: c_int = 1;
+pub const VPM_WANT_LAPLACIAN: c_int = 2;
+pub const VPM_WANT_VORTICITY: c_int = 4;
+
+thread_local! {
+    static LAST_ERROR: RefCell<CString> = RefCell::new(CString::default());
+}
+
+fn set_error(msg: String) {
+    let c = CString::new(msg.replace('\0', " ")).unwrap_or_default();
+    LAST_ERROR.with(|e| *e.borrow_mut() = c);
+}
+
+/// The message of the last failed call on this thread ("" if none). Valid until the next
+/// failing call on the same thread.
 #[no_mangle]
-pub extern "C" fn vpm_abi_version() -> i32 {
-    1
+pub extern "C" fn vpm_last_error() -> *const c_char {
+    LAST_ERROR.with(|e| e.borrow().as_ptr())
+}
+
+/// Errors of the boundary itself (bad pointers, unknown ids) or of the library.
+enum Failure {
+    Vpm(VpmError),
+    Arg(String),
+}
+
+impl From<VpmError> for Failure {
+    fn from(e: VpmError) -> Self {
+        Failure::Vpm(e)
+    }
+}
+
+type Outcome = std::result::Result<(), Failure>;
+
+/// Run `body`, turning errors and panics into a status and a message prefixed by `call`.
+fn guard(call: &str, body: impl FnOnce() -> Outcome) -> c_int {
+    match catch_unwind(AssertUnwindSafe(body)) {
+        Ok(Ok(())) => VPM_OK,
+        Ok(Err(Failure::Vpm(e))) => {
+            set_error(format!("{call}: {e}"));
+            VPM_ERROR
+        }
+        Ok(Err(Failure::Arg(m))) => {
+            set_error(format!("{call}: {m}"));
+            VPM_ERROR
+        }
+        Err(p) => {
+            let what = p
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| p.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".into());
+            set_error(format!("{call}: internal error (please report): {what}"));
+            VPM_PANIC
+        }
+    }
+}
+
+/// The opaque solver handle.
+pub struct VpmSolver {
+    coupler: Coupler,
+    nu: f64,
+    point_sets: Vec<PointSet>,
+    segment_sets: Vec<SegmentSet>,
+}
+
+fn arg<'a, T>(p: *const T, name: &str) -> std::result::Result<&'a T, Failure> {
+    // SAFETY: the caller passes a pointer from vpm_create (or to a live object) or null.
+    unsafe { p.as_ref() }.ok_or_else(|| Failure::Arg(format!("argument `{name}` is null")))
+}
+
+fn arg_mut<'a, T>(p: *mut T, name: &str) -> std::result::Result<&'a mut T, Failure> {
+    // SAFETY: as in `arg`; the C side does not share a handle between threads.
+    unsafe { p.as_mut() }.ok_or_else(|| Failure::Arg(format!("argument `{name}` is null")))
+}
+
+fn slice<'a>(p: *const f64, n: usize, name: &str) -> std::result::Result<&'a [f64], Failure> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if p.is_null() {
+        return Err(Failure::Arg(format!("array `{name}` is null but {n} values were promised")));
+    }
+    // SAFETY: the caller promises `n` readable doubles at `p`.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+fn slice_mut<'a>(p: *mut f64, n: usize, name: &str) -> std::result::Result<&'a mut [f64], Failure> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if p.is_null() {
+        return Err(Failure::Arg(format!("array `{name}` is null but {n} values were promised")));
+    }
+    // SAFETY: the caller promises `n` writable doubles at `p`, not aliased by other arguments.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// An optional output array: null means "not wanted".
+fn maybe_mut<'a>(p: *mut f64, n: usize) -> Option<&'a mut [f64]> {
+    // SAFETY: as in `slice_mut`.
+    (!p.is_null()).then(|| unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+fn path_arg(p: *const c_char, name: &str) -> std::result::Result<PathBuf, Failure> {
+    if p.is_null() {
+        return Err(Failure::Arg(format!("path `{name}` is null")));
+    }
+    // SAFETY: the caller passes a NUL-terminated string.
+    let s = unsafe { CStr::from_ptr(p) };
+    Ok(PathBuf::from(s.to_str().map_err(|_| Failure::Arg(format!("path `{name}` is not UTF-8")))?))
+}
+
+fn columns(n: usize, x: *const f64, y: *const f64, g: *const f64, s: *const f64) -> std::result::Result<Particles, Failure> {
+    Ok(Particles::from_columns(
+        slice(x, n, "x")?.to_vec(),
+        slice(y, n, "y")?.to_vec(),
+        slice(g, n, "gamma")?.to_vec(),
+        slice(s, n, "sigma")?.to_vec(),
+    )?)
+}
+
+/// Create a solver from a coupling file (`constant/vpmProperties.toml`), with the CFD's
+/// laminar viscosity `nu` (m²/s) and the run's duration (s). Writes the handle to `*out`.
+#[no_mangle]
+pub extern "C" fn vpm_create(path: *const c_char, nu: f64, duration: f64, out: *mut *mut VpmSolver) -> c_int {
+    guard("vpm_create", || {
+        let out = arg_mut(out, "out")?;
+        *out = std::ptr::null_mut();
+        let path = path_arg(path, "path")?;
+        let config = CouplingConfig::from_file(&path)?;
+        let coupler = Coupler::new(config, nu, duration)?;
+        *out = Box::into_raw(Box::new(VpmSolver { coupler, nu, point_sets: Vec::new(), segment_sets: Vec::new() }));
+        Ok(())
+    })
+}
+
+/// Free a solver (null is ignored).
+#[no_mangle]
+pub extern "C" fn vpm_destroy(solver: *mut VpmSolver) {
+    if !solver.is_null() {
+        // SAFETY: `solver` came from vpm_create and is not used again.
+        let _ = catch_unwind(AssertUnwindSafe(|| drop(unsafe { Box::from_raw(solver) })));
+    }
+}
+
+/// A one-line description of the active components (particle count, σ, FMM tolerance,
+/// diffusion), written NUL-terminated into `buf` of `len` bytes (truncated if needed).
+#[no_mangle]
+pub extern "C" fn vpm_describe(solver: *const VpmSolver, buf: *mut c_char, len: usize) -> c_int {
+    guard("vpm_describe", || {
+        let s = arg(solver, "solver")?;
+        if buf.is_null() || len == 0 {
+            return Err(Failure::Arg("buffer is null or empty".into()));
+        }
+        let c = &s.coupler;
+        let p = c.particles();
+        let cfg = c.config();
+        let text = format!(
+            "{} particles (sigma {} m, spacing {} m), FMM tol {:.1e}, PSE diffusion {}, free stream {}",
+            p.len(),
+            cfg.particles.sigma(),
+            cfg.particles.spacing,
+            cfg.fmm.tol,
+            match c.diffusion() {
+                Some(d) => format!("on (nu {})", d.nu),
+                None => "off".into(),
+            },
+            cfg.free_stream.map_or("none".into(), |f| format!("({}, {})", f.u, f.v)),
+        );
+        let bytes = text.as_bytes();
+        let k = bytes.len().min(len - 1);
+        // SAFETY: `buf` has `len` writable bytes.
+        unsafe {
+            std::ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), k);
+            *buf.add(k) = 0;
+        }
+        Ok(())
+    })
+}
+
+/// Number of particles.
+#[no_mangle]
+pub extern "C" fn vpm_particle_count(solver: *const VpmSolver, n: *mut usize) -> c_int {
+    guard("vpm_particle_count", || {
+        *arg_mut(n, "n")? = arg(solver, "solver")?.coupler.particles().len();
+        Ok(())
+    })
+}
+
+/// Number of particles removed so far because they left the mesh.
+#[no_mangle]
+pub extern "C" fn vpm_removed_count(solver: *const VpmSolver, n: *mut usize) -> c_int {
+    guard("vpm_removed_count", || {
+        *arg_mut(n, "n")? = arg(solver, "solver")?.coupler.removed_total();
+        Ok(())
+    })
+}
+
+/// Copy the particles into arrays of length `n` (must equal the particle count).
+#[no_mangle]
+pub extern "C" fn vpm_get_particles(
+    solver: *const VpmSolver,
+    n: usize,
+    x: *mut f64,
+    y: *mut f64,
+    gamma: *mut f64,
+    sigma: *mut f64,
+) -> c_int {
+    guard("vpm_get_particles", || {
+        let p = arg(solver, "solver")?.coupler.particles();
+        if n != p.len() {
+            return Err(VpmError::LengthMismatch { what: "particle arrays", got: n, expected: p.len() }.into());
+        }
+        slice_mut(x, n, "x")?.copy_from_slice(&p.x);
+        slice_mut(y, n, "y")?.copy_from_slice(&p.y);
+        slice_mut(gamma, n, "gamma")?.copy_from_slice(&p.gamma);
+        slice_mut(sigma, n, "sigma")?.copy_from_slice(&p.sigma);
+        Ok(())
+    })
+}
+
+/// Append `n` particles (positions m, circulations m²/s, cores m); all or none.
+#[no_mangle]
+pub extern "C" fn vpm_add_particles(
+    solver: *mut VpmSolver,
+    n: usize,
+    x: *const f64,
+    y: *const f64,
+    gamma: *const f64,
+    sigma: *const f64,
+) -> c_int {
+    guard("vpm_add_particles", || {
+        let s = arg_mut(solver, "solver")?;
+        let p = columns(n, x, y, gamma, sigma)?;
+        Ok(s.coupler.add_particles(&p)?)
+    })
+}
+
+/// Write the particles to a CSV file `x,y,gamma,sigma` (atomically: a temporary file renamed).
+#[no_mangle]
+pub extern "C" fn vpm_write_particles(solver: *const VpmSolver, path: *const c_char) -> c_int {
+    guard("vpm_write_particles", || {
+        let s = arg(solver, "solver")?;
+        Ok(io::write_particles_csv(&path_arg(path, "path")?, s.coupler.particles())?)
+    })
+}
+
+/// Replace the particles by those of a CSV or .npy file written by `vpm_write_particles`
+/// or the `vpm` tool (a restart).
+#[no_mangle]
+pub extern "C" fn vpm_read_particles(solver: *mut VpmSolver, path: *const c_char) -> c_int {
+    guard("vpm_read_particles", || {
+        let s = arg_mut(solver, "solver")?;
+        let p = io::read_particles(&path_arg(path, "path")?)?;
+        Ok(s.coupler.set_particles(p)?)
+    })
+}
+
+/// The CFD's remaining velocity ũ at `n` points: fills `u`, `v` (m/s) and `inside`
+/// (1 where the point is in the mesh, 0 outside). Returns 0 on success.
+pub type VpmSampler = Option<
+    unsafe extern "C" fn(
+        ctx: *mut c_void,
+        n: usize,
+        x: *const f64,
+        y: *const f64,
+        u: *mut f64,
+        v: *mut f64,
+        inside: *mut c_uchar,
+    ) -> c_int,
+>;
+
+/// ũ from the C side, with the free stream where a point is outside the mesh.
+struct MeshVelocity {
+    sample: unsafe extern "C" fn(*mut c_void, usize, *const f64, *const f64, *mut f64, *mut f64, *mut c_uchar) -> c_int,
+    ctx: *mut c_void,
+    free_stream: Option<(f64, f64)>,
+    /// The first failure; the step is then rejected.
+    failure: Mutex<Option<String>>,
+}
+
+// SAFETY: the stepper calls `velocity` from the calling thread only (between its parallel
+// sections); the context pointer is never used concurrently.
+unsafe impl Sync for MeshVelocity {}
+
+impl MeshVelocity {
+    /// Sample at the points; returns the inside flags.
+    fn sample(&self, x: &[f64], y: &[f64], u: &mut [f64], v: &mut [f64]) -> Vec<u8> {
+        let n = x.len();
+        let mut inside = vec![0u8; n];
+        // SAFETY: all arrays have length n; the callback was given by the caller of vpm_advance.
+        let rc = unsafe { (self.sample)(self.ctx, n, x.as_ptr(), y.as_ptr(), u.as_mut_ptr(), v.as_mut_ptr(), inside.as_mut_ptr()) };
+        if rc != 0 {
+            self.fail(format!("the mesh velocity sampler returned {rc}"));
+        }
+        inside
+    }
+
+    fn fail(&self, msg: String) {
+        let mut f = self.failure.lock().unwrap_or_else(|e| e.into_inner());
+        f.get_or_insert(msg);
+    }
+}
+
+impl ExternalVelocity for MeshVelocity {
+    fn velocity(&self, x: &[f64], y: &[f64], _t: f64, u: &mut [f64], v: &mut [f64]) {
+        let inside = self.sample(x, y, u, v);
+        for k in 0..x.len() {
+            if inside[k] == 0 {
+                match self.free_stream {
+                    Some((fu, fv)) => (u[k], v[k]) = (fu, fv),
+                    None => {
+                        self.fail(format!(
+                            "particle {k} is outside the mesh at ({:.6}, {:.6}) during an RK4 stage and \
+                             vpmProperties.toml has no [free_stream] to give it",
+                            x[k], y[k]
+                        ));
+                        (u[k], v[k]) = (f64::NAN, f64::NAN);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Advance the particles from `t` to `t + dt` (s): RK4 (Eq. 7) with PSE (Eq. 8), moving
+/// with û_p plus ũ from `sampler`; then remove the particles the sampler finds outside the
+/// mesh. On error the particles are left at time `t`.
+#[no_mangle]
+pub extern "C" fn vpm_advance(solver: *mut VpmSolver, t: f64, dt: f64, sampler: VpmSampler, ctx: *mut c_void) -> c_int {
+    guard("vpm_advance", || {
+        let s = arg_mut(solver, "solver")?;
+        let sample = sampler.ok_or_else(|| Failure::Arg("sampler is null".into()))?;
+        let mesh = MeshVelocity {
+            sample,
+            ctx,
+            free_stream: s.coupler.config().free_stream.map(|f| (f.u, f.v)),
+            failure: Mutex::new(None),
+        };
+        let before = s.coupler.particles().clone();
+        let stepped = s.coupler.advance(t, dt, &mesh);
+        if let Some(m) = mesh.failure.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            s.coupler.set_particles(before)?;
+            return Err(Failure::Arg(m));
+        }
+        stepped?;
+        let p = s.coupler.particles();
+        let n = p.len();
+        let (mut u, mut v) = (vec![0.0; n], vec![0.0; n]);
+        let inside = mesh.sample(&p.x, &p.y, &mut u, &mut v);
+        if let Some(m) = mesh.failure.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            s.coupler.set_particles(before)?;
+            return Err(Failure::Arg(m));
+        }
+        let keep: Vec<bool> = inside.iter().map(|&f| f != 0).collect();
+        s.coupler.remove(&keep)?;
+        Ok(())
+    })
+}
+
+/// û (m/s) at `m` points, and where the pointers are not null: ∇û as `grad[4k..4k+4]` =
+/// (∂û/∂x, ∂û/∂y, ∂v̂/∂x, ∂v̂/∂y) (1/s), ω̂ (1/s), ∇²û (1/(m s)).
+#[no_mangle]
+pub extern "C" fn vpm_induce(
+    solver: *const VpmSolver,
+    m: usize,
+    x: *const f64,
+    y: *const f64,
+    u: *mut f64,
+    v: *mut f64,
+    grad: *mut f64,
+    omega: *mut f64,
+    lap_x: *mut f64,
+    lap_y: *mut f64,
+) -> c_int {
+    guard("vpm_induce", || {
+        let s = arg(solver, "solver")?;
+        let (x, y) = (slice(x, m, "x")?, slice(y, m, "y")?);
+        let p = s.coupler.particles();
+        let ev = rust_vpm::induce(p, x, y, &s.coupler.eval_options(!grad.is_null()))?.induced;
+        slice_mut(u, m, "u")?.copy_from_slice(&ev.u);
+        slice_mut(v, m, "v")?.copy_from_slice(&ev.v);
+        if let (Some(out), Some(g)) = (maybe_mut(grad, 4 * m), ev.gradient.as_ref()) {
+            for k in 0..m {
+                out[4 * k..4 * k + 4].copy_from_slice(&[g.dudx[k], g.dudy[k], g.dvdx[k], g.dvdy[k]]);
+            }
+        }
+        let tol = s.coupler.config().fmm.tol;
+        if let Some(out) = maybe_mut(omega, m) {
+            out.copy_from_slice(&rust_vpm::vorticity_at(p, x, y, tol)?);
+        }
+        if !lap_x.is_null() || !lap_y.is_null() {
+            let (lx, ly) = rust_vpm::laplacian_at(p, x, y, tol)?;
+            slice_mut(lap_x, m, "lap_x")?.copy_from_slice(&lx);
+            slice_mut(lap_y, m, "lap_y")?.copy_from_slice(&ly);
+        }
+        Ok(())
+    })
+}
+
+fn point_set<'a>(s: &'a VpmSolver, id: usize) -> std::result::Result<&'a PointSet, Failure> {
+    s.point_sets.get(id).ok_or_else(|| Failure::Arg(format!("no point set {id} (there are {})", s.point_sets.len())))
+}
+
+fn segment_set<'a>(s: &'a VpmSolver, id: usize) -> std::result::Result<&'a SegmentSet, Failure> {
+    s.segment_sets
+        .get(id)
+        .ok_or_else(|| Failure::Arg(format!("no segment set {id} (there are {})", s.segment_sets.len())))
+}
+
+/// Register `m` fixed points (cell or face centres) evaluated together by
+/// `vpm_point_set_update`; `wants` is a sum of VPM_WANT_* bits. Writes its id to `*id`.
+#[no_mangle]
+pub extern "C" fn vpm_point_set_create(
+    solver: *mut VpmSolver,
+    m: usize,
+    x: *const f64,
+    y: *const f64,
+    wants: c_int,
+    id: *mut usize,
+) -> c_int {
+    guard("vpm_point_set_create", || {
+        let s = arg_mut(solver, "solver")?;
+        let id = arg_mut(id, "id")?;
+        let w = Wants {
+            gradient: wants & VPM_WANT_GRADIENT != 0,
+            laplacian: wants & VPM_WANT_LAPLACIAN != 0,
+            vorticity: wants & VPM_WANT_VORTICITY != 0,
+        };
+        s.point_sets.push(PointSet::new(slice(x, m, "x")?.to_vec(), slice(y, m, "y")?.to_vec(), w)?);
+        *id = s.point_sets.len() - 1;
+        Ok(())
+    })
+}
+
+/// Evaluate point set `id` at time `time` (s): a later time starts a new level for the
+/// backward ∂û/∂t, the same time re-evaluates, an earlier one clears the history.
+#[no_mangle]
+pub extern "C" fn vpm_point_set_update(solver: *mut VpmSolver, id: usize, time: f64) -> c_int {
+    guard("vpm_point_set_update", || {
+        let s = arg_mut(solver, "solver")?;
+        point_set(s, id)?;
+        let (tol, method) = (s.coupler.config().fmm.tol, s.coupler.config().fmm.method);
+        Ok(s.point_sets[id].update(s.coupler.particles(), tol, method, time)?)
+    })
+}
+
+/// û, v̂ (m/s) of point set `id` at its latest level; arrays of the set's length `m`.
+#[no_mangle]
+pub extern "C" fn vpm_point_set_velocity(solver: *const VpmSolver, id: usize, m: usize, u: *mut f64, v: *mut f64) -> c_int {
+    guard("vpm_point_set_velocity", || {
+        let set = point_set(arg(solver, "solver")?, id)?;
+        if m != set.len() {
+            return Err(VpmError::LengthMismatch { what: "point set arrays", got: m, expected: set.len() }.into());
+        }
+        if set.time().is_none() {
+            return Err(Failure::Arg(format!("point set {id} has not been updated yet")));
+        }
+        let (uh, vh) = set.u_hat();
+        slice_mut(u, m, "u")?.copy_from_slice(uh);
+        slice_mut(v, m, "v")?.copy_from_slice(vh);
+        Ok(())
+    })
+}
+
+/// ω̂ (1/s) of point set `id` (created with VPM_WANT_VORTICITY).
+#[no_mangle]
+pub extern "C" fn vpm_point_set_vorticity(solver: *const VpmSolver, id: usize, m: usize, omega: *mut f64) -> c_int {
+    guard("vpm_point_set_vorticity", || {
+        let set = point_set(arg(solver, "solver")?, id)?;
+        if m != set.len() {
+            return Err(VpmError::LengthMismatch { what: "point set arrays", got: m, expected: set.len() }.into());
+        }
+        let w = set.vorticity().ok_or_else(|| Failure::Arg(format!("point set {id} has no vorticity: create it with VPM_WANT_VORTICITY and update it")))?;
+        slice_mut(omega, m, "omega")?.copy_from_slice(w);
+        Ok(())
+    })
+}
+
+/// The momentum source f = −s_m(û) + ν∇²û (m/s², Eq. 14) at the points of set `id`
+/// (created with gradient and Laplacian), with ũ (m/s) at the points from the previous level.
+#[no_mangle]
+pub extern "C" fn vpm_point_set_sources(
+    solver: *const VpmSolver,
+    id: usize,
+    m: usize,
+    u_tilde: *const f64,
+    v_tilde: *const f64,
+    fx: *mut f64,
+    fy: *mut f64,
+) -> c_int {
+    guard("vpm_point_set_sources", || {
+        let s = arg(solver, "solver")?;
+        let set = point_set(s, id)?;
+        Ok(set.momentum_source(
+            s.nu,
+            slice(u_tilde, m, "u_tilde")?,
+            slice(v_tilde, m, "v_tilde")?,
+            slice_mut(fx, m, "fx")?,
+            slice_mut(fy, m, "fy")?,
+        )?)
+    })
+}
+
+/// Register `n` segments a → b (m), e.g. owner to neighbour cell centre of every face, along
+/// which `vpm_segment_set_sources` integrates the momentum source. Writes its id to `*id`.
+#[no_mangle]
+pub extern "C" fn vpm_segment_set_create(
+    solver: *mut VpmSolver,
+    n: usize,
+    ax: *const f64,
+    ay: *const f64,
+    bx: *const f64,
+    by: *const f64,
+    id: *mut usize,
+) -> c_int {
+    guard("vpm_segment_set_create", || {
+        let s = arg_mut(solver, "solver")?;
+        let id = arg_mut(id, "id")?;
+        let set = SegmentSet::new(
+            slice(ax, n, "ax")?.to_vec(),
+            slice(ay, n, "ay")?.to_vec(),
+            slice(bx, n, "bx")?.to_vec(),
+            slice(by, n, "by")?.to_vec(),
+        )?;
+        s.segment_sets.push(set);
+        *id = s.segment_sets.len() - 1;
+        Ok(())
+    })
+}
+
+/// Evaluate segment set `id` at time `time` (s) (levels as in `vpm_point_set_update`).
+#[no_mangle]
+pub extern "C" fn vpm_segment_set_update(solver: *mut VpmSolver, id: usize, time: f64) -> c_int {
+    guard("vpm_segment_set_update", || {
+        let s = arg_mut(solver, "solver")?;
+        segment_set(s, id)?;
+        let (tol, method) = (s.coupler.config().fmm.tol, s.coupler.config().fmm.method);
+        Ok(s.segment_sets[id].update(s.coupler.particles(), tol, method, time)?)
+    })
+}
+
+/// ∫_a^b f·dl (m²/s²) along every segment of set `id`, f = −s_m(û) + ν∇²û (Eq. 14) by
+/// 3-point Gauss, with ũ (m/s) given at both ends from the previous level.
+#[no_mangle]
+pub extern "C" fn vpm_segment_set_sources(
+    solver: *const VpmSolver,
+    id: usize,
+    n: usize,
+    u_tilde_a: *const f64,
+    v_tilde_a: *const f64,
+    u_tilde_b: *const f64,
+    v_tilde_b: *const f64,
+    out: *mut f64,
+) -> c_int {
+    guard("vpm_segment_set_sources", || {
+        let s = arg(solver, "solver")?;
+        let set = segment_set(s, id)?;
+        Ok(set.line_integrals(
+            s.nu,
+            [slice(u_tilde_a, n, "u_tilde_a")?, slice(v_tilde_a, n, "v_tilde_a")?],
+            [slice(u_tilde_b, n, "u_tilde_b")?, slice(v_tilde_b, n, "v_tilde_b")?],
+            slice_mut(out, n, "out")?,
+        )?)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ptr::{null, null_mut};
+
+    fn last() -> String {
+        // SAFETY: vpm_last_error returns a valid C string.
+        unsafe { CStr::from_ptr(vpm_last_error()) }.to_string_lossy().into_owned()
+    }
+
+    fn solver_from(text: &str) -> (*mut VpmSolver, tempfile::TempDir) {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("vpmProperties.toml");
+        std::fs::write(&path, text).unwrap();
+        let c = CString::new(path.to_str().unwrap()).unwrap();
+        let mut h = null_mut();
+        assert_eq!(vpm_create(c.as_ptr(), 1e-4, 1.0, &mut h), VPM_OK, "{}", last());
+        (h, dir)
+    }
+
+    const VORTEX: &str = "[particles]\nspacing = 0.02\n[free_stream]\nu = 1.0\n[[vortex]]\nkind = \"lamb-oseen\"\n\
+                          x = 0.0\ny = 0.0\ngamma = 0.5\ncore_radius = 0.1\n";
+
+    #[test]
+    fn errors_name_the_call_and_the_cause() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, "[particles]\nspacing = -1\n").unwrap();
+        let c = CString::new(path.to_str().unwrap()).unwrap();
+        let mut h = null_mut();
+        assert_eq!(vpm_create(c.as_ptr(), 1e-4, 1.0, &mut h), VPM_ERROR);
+        assert!(h.is_null());
+        let e = last();
+        assert!(e.starts_with("vpm_create: ") && e.contains("bad.toml:2:11") && e.contains("spacing"), "{e}");
+        assert_eq!(vpm_create(null(), 1e-4, 1.0, &mut h), VPM_ERROR);
+        assert!(last().contains("`path` is null"));
+        let mut n = 0;
+        assert_eq!(vpm_particle_count(null(), &mut n), VPM_ERROR);
+        assert!(last().contains("`solver` is null"));
+    }
+
+    #[test]
+    fn nan_input_is_an_error_not_a_panic() {
+        let (h, _dir) = solver_from(VORTEX);
+        let x = [0.1, f64::NAN];
+        let y = [0.0, 0.0];
+        let (mut u, mut v) = ([0.0; 2], [0.0; 2]);
+        let rc = vpm_induce(h, 2, x.as_ptr(), y.as_ptr(), u.as_mut_ptr(), v.as_mut_ptr(), null_mut(), null_mut(), null_mut(), null_mut());
+        assert_eq!(rc, VPM_ERROR);
+        assert!(last().contains("target 1"), "{}", last());
+        let g = [f64::INFINITY];
+        let s = [0.01];
+        assert_eq!(vpm_add_particles(h, 1, x.as_ptr(), y.as_ptr(), g.as_ptr(), s.as_ptr()), VPM_ERROR);
+        assert!(last().contains("gamma"), "{}", last());
+        vpm_destroy(h);
+    }
+
+    unsafe extern "C" fn uniform_inside_x_below_half(
+        _ctx: *mut c_void,
+        n: usize,
+        x: *const f64,
+        _y: *const f64,
+        u: *mut f64,
+        v: *mut f64,
+        inside: *mut c_uchar,
+    ) -> c_int {
+        for k in 0..n {
+            *u.add(k) = 1.0;
+            *v.add(k) = 0.0;
+            *inside.add(k) = u8::from(*x.add(k) < 0.5);
+        }
+        0
+    }
+
+    /// Particles carried past the "mesh" edge x = 0.5 by ũ = (1, 0) are removed and counted.
+    #[test]
+    fn advance_moves_with_the_sampled_velocity_and_removes_leavers() {
+        let (h, _dir) = solver_from(VORTEX);
+        let mut n0 = 0;
+        vpm_particle_count(h, &mut n0);
+        for k in 0..20 {
+            assert_eq!(vpm_advance(h, 0.02 * k as f64, 0.02, Some(uniform_inside_x_below_half), null_mut()), VPM_OK, "{}", last());
+        }
+        let (mut n, mut gone) = (0, 0);
+        vpm_particle_count(h, &mut n);
+        vpm_removed_count(h, &mut gone);
+        assert!(gone > 0 && n + gone == n0, "{n} + {gone} != {n0}");
+        let mut x = vec![0.0; n];
+        let mut rest = vec![0.0; 3 * n];
+        let (a, b) = rest.split_at_mut(n);
+        let (b, c) = b.split_at_mut(n);
+        assert_eq!(vpm_get_particles(h, n, x.as_mut_ptr(), a.as_mut_ptr(), b.as_mut_ptr(), c.as_mut_ptr()), VPM_OK);
+        assert!(x.iter().all(|&x| x < 0.5));
+        vpm_destroy(h);
+    }
+
+    /// The segment-set line integral through the C ABI equals the library's.
+    #[test]
+    fn segment_sources_through_the_abi() {
+        let (h, _dir) = solver_from(VORTEX);
+        let (ax, ay, bx, by) = ([0.05, -0.1], [0.0, 0.05], [0.15, 0.1], [0.02, 0.05]);
+        let mut id = usize::MAX;
+        assert_eq!(vpm_segment_set_create(h, 2, ax.as_ptr(), ay.as_ptr(), bx.as_ptr(), by.as_ptr(), &mut id), VPM_OK);
+        assert_eq!(vpm_segment_set_update(h, id, 0.0), VPM_OK, "{}", last());
+        let z = [0.0; 2];
+        let mut out = [0.0; 2];
+        let rc = vpm_segment_set_sources(h, id, 2, z.as_ptr(), z.as_ptr(), z.as_ptr(), z.as_ptr(), out.as_mut_ptr());
+        assert_eq!(rc, VPM_OK, "{}", last());
+        // SAFETY: h is live.
+        let s = unsafe { &*h };
+        let mut expect = [0.0; 2];
+        s.segment_sets[id].line_integrals(1e-4, [&z, &z], [&z, &z], &mut expect).unwrap();
+        assert_eq!(out, expect);
+        assert!(out[0] > 0.0, "outward radial segment: pressure rises outward");
+        assert_eq!(vpm_segment_set_update(h, 7, 0.0), VPM_ERROR);
+        assert!(last().contains("no segment set 7"));
+        vpm_destroy(h);
+    }
 }

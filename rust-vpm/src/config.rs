@@ -221,6 +221,102 @@ impl Default for OutputConfig {
     }
 }
 
+/// The particle configuration of a coupled split-velocity solver (vpmPisoFoam,
+/// vpmRhoPimpleFoam): `constant/vpmProperties.toml` of an OpenFOAM case. Time stepping and
+/// viscosity come from the CFD case, so they are not repeated here. Key-by-key reference:
+/// `docs/coupling.md`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CouplingConfig {
+    /// `[particles]`: lattice spacing and core radius (σ = spacing when neither `sigma`
+    /// nor `overlap` is given).
+    pub particles: ParticlesConfig,
+    /// `[fmm]`: tolerance and method of every particle-velocity evaluation.
+    #[serde(default)]
+    pub fmm: FmmConfig,
+    /// `[diffusion]`: PSE (Eq. 8) with the CFD's laminar viscosity; absent = on.
+    #[serde(default)]
+    pub diffusion: CoupledDiffusionConfig,
+    /// `[free_stream]`: velocity given to particles outside the mesh during an RK4 stage.
+    #[serde(default)]
+    pub free_stream: Option<FreeStreamConfig>,
+    /// `[[vortex]]`: analytic vortices turned into particles at the start; none = no particles.
+    #[serde(default, rename = "vortex")]
+    pub vortices: Vec<VortexConfig>,
+}
+
+/// `[diffusion]` of a coupled solver: only the switch; ν is the CFD's.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CoupledDiffusionConfig {
+    /// Diffuse particle strengths by PSE. Default true.
+    #[serde(default = "yes")]
+    pub enabled: bool,
+}
+
+impl Default for CoupledDiffusionConfig {
+    fn default() -> Self {
+        CoupledDiffusionConfig { enabled: true }
+    }
+}
+
+impl CouplingConfig {
+    /// Read, parse and validate a coupling file.
+    pub fn from_file(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| VpmError::io(path, e))?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// Parse and validate coupling text; `path` is only used in error messages.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Self> {
+        parse_checked(text, path, Self::check)
+    }
+
+    fn check(&self) -> std::result::Result<(), Invalid> {
+        use Seg::Key;
+        let p = &self.particles;
+        let bad = |path: Vec<Seg>, what: &str, v: f64| {
+            Err(Invalid { path, message: format!("{what} must be finite and > 0, got {v}") })
+        };
+        if !(p.spacing.is_finite() && p.spacing > 0.0) {
+            return bad(vec![Key("particles"), Key("spacing")], "the particle spacing", p.spacing);
+        }
+        match (p.sigma, p.overlap) {
+            (Some(_), Some(_)) => {
+                return Err(Invalid {
+                    path: vec![Key("particles"), Key("overlap")],
+                    message: "give either `sigma` or `overlap`, not both".into(),
+                })
+            }
+            (Some(s), None) if !(s.is_finite() && s > 0.0) => {
+                return bad(vec![Key("particles"), Key("sigma")], "the core radius", s)
+            }
+            (None, Some(b)) if !(b.is_finite() && b > 0.0) => {
+                return bad(vec![Key("particles"), Key("overlap")], "the overlap ratio", b)
+            }
+            _ => {}
+        }
+        let tol = self.fmm.tol;
+        if !(1e-15..1.0).contains(&tol) {
+            return Err(Invalid {
+                path: vec![Key("fmm"), Key("tol")],
+                message: format!("must lie in [1e-15, 1), got {tol}"),
+            });
+        }
+        if let Some(fs) = &self.free_stream {
+            for (k, v) in [("u", fs.u), ("v", fs.v)] {
+                if !v.is_finite() {
+                    return Err(Invalid {
+                        path: vec![Key("free_stream"), Key(k)],
+                        message: format!("must be finite, got {v}"),
+                    });
+                }
+            }
+        }
+        check_vortices(&self.vortices)
+    }
+}
+
 /// One step of a key path such as `vortex[1].core_radius`.
 #[derive(Debug, Clone, PartialEq)]
 enum Seg {
@@ -260,21 +356,7 @@ impl SceneConfig {
 
     /// Parse and validate scene text; `path` is only used in error messages.
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Self> {
-        let cfg: SceneConfig = toml::from_str(text).map_err(|e| toml_error(text, path, &e))?;
-        if let Err(bad) = cfg.check() {
-            // Locate the offending key: the value's span if it exists, else the innermost
-            // enclosing table (a missing key), else the file start.
-            let tree: Option<SpanTree> = toml::from_str(text).ok();
-            let span = tree.as_ref().and_then(|t| t.locate(&bad.path));
-            let (line, column) = span.map_or((1, 1), |s| line_column(text, s.start));
-            return Err(VpmError::Config {
-                path: path.to_path_buf(),
-                line,
-                column,
-                message: format!("{}: {}", key_path_string(&bad.path), bad.message),
-            });
-        }
-        Ok(cfg)
+        parse_checked(text, path, Self::check)
     }
 
     /// Check value ranges and combinations (the parse only checks types). Scenes built in
@@ -289,7 +371,7 @@ impl SceneConfig {
     }
 
     fn check(&self) -> std::result::Result<(), Invalid> {
-        use Seg::{Index, Key};
+        use Seg::Key;
         let fail = |path: Vec<Seg>, message: String| Err(Invalid { path, message });
         let positive = |path: Vec<Seg>, v: f64, what: &str| {
             if v.is_finite() && v > 0.0 {
@@ -379,9 +461,38 @@ impl SceneConfig {
         }
 
         if self.vortices.is_empty() {
-            return fail(vec![Key("vortex")], "at least one [[vortex]] is needed".into());
+            return Err(Invalid { path: vec![Key("vortex")], message: "at least one [[vortex]] is needed".into() });
         }
-        for (i, v) in self.vortices.iter().enumerate() {
+        check_vortices(&self.vortices)?;
+
+        if let Some(o) = &self.output {
+            if o.dir.as_os_str().is_empty() {
+                return fail(vec![Key("output"), Key("dir")], "must not be empty".into());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Range checks of `[[vortex]]` tables, shared by scenes and coupled solvers.
+fn check_vortices(vortices: &[VortexConfig]) -> std::result::Result<(), Invalid> {
+    use Seg::{Index, Key};
+    let fail = |path: Vec<Seg>, message: String| Err(Invalid { path, message });
+    let positive = |path: Vec<Seg>, v: f64, what: &str| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            fail(path, format!("{what} must be finite and > 0, got {v}"))
+        }
+    };
+    let finite = |path: Vec<Seg>, v: f64| {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            fail(path, format!("must be finite, got {v}"))
+        }
+    };
+        for (i, v) in vortices.iter().enumerate() {
             let at = |k: &'static str| vec![Key("vortex"), Index(i), Key(k)];
             finite(at("x"), v.x)?;
             finite(at("y"), v.y)?;
@@ -407,14 +518,30 @@ impl SceneConfig {
                 positive(at("radius"), r, "the seeding radius")?;
             }
         }
+    Ok(())
+}
 
-        if let Some(o) = &self.output {
-            if o.dir.as_os_str().is_empty() {
-                return fail(vec![Key("output"), Key("dir")], "must not be empty".into());
-            }
-        }
-        Ok(())
+/// Parse TOML `text` into `T` and run `check` on it. Every failure is a
+/// [`VpmError::Config`] at the offending key: the value's span if it exists, else the
+/// innermost enclosing table (a missing key), else the file start.
+fn parse_checked<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &Path,
+    check: impl Fn(&T) -> std::result::Result<(), Invalid>,
+) -> Result<T> {
+    let cfg: T = toml::from_str(text).map_err(|e| toml_error(text, path, &e))?;
+    if let Err(bad) = check(&cfg) {
+        let tree: Option<SpanTree> = toml::from_str(text).ok();
+        let span = tree.as_ref().and_then(|t| t.locate(&bad.path));
+        let (line, column) = span.map_or((1, 1), |s| line_column(text, s.start));
+        return Err(VpmError::Config {
+            path: path.to_path_buf(),
+            line,
+            column,
+            message: format!("{}: {}", key_path_string(&bad.path), bad.message),
+        });
     }
+    Ok(cfg)
 }
 
 /// 1-based (line, column) of byte offset `offset` in `text`; the column counts characters.

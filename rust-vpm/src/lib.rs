@@ -20,12 +20,15 @@
 //! | [`config`] | scene configuration (TOML) | |
 //! | [`io`] | CSV / NumPy / VTK particle and point files | |
 //! | [`scene`] | initial vortices and pure-Lagrangian runs | |
+//! | [`coupling`] | particles of a coupled CFD solver: motion with ũ, removal | Eqs. 7, 8 |
+//! | [`split_velocity`] | split-velocity sources at mesh points and along face lines | Eqs. 14, 20–25 |
 
 // Kernels and expansions index several arrays in step; index loops read clearer there.
 #![allow(clippy::needless_range_loop, clippy::too_many_arguments)]
 
 pub mod bench;
 pub mod config;
+pub mod coupling;
 pub mod diffusion;
 pub mod direct;
 pub mod error;
@@ -37,10 +40,12 @@ pub mod io;
 pub mod kernel;
 pub mod particles;
 pub mod scene;
+pub mod split_velocity;
 pub mod tree;
 pub mod vorticity;
 
-pub use config::SceneConfig;
+pub use config::{CouplingConfig, SceneConfig};
+pub use coupling::Coupler;
 pub use diffusion::Diffusion;
 pub use error::{Result, VpmError};
 pub use evaluate::{induce, induce_self, EvalOptions, Evaluation, Gradient, Induced, Method, MethodUsed, Timings};

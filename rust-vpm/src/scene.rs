@@ -104,10 +104,28 @@ pub struct Scene {
 /// Seed the configured vortices (see the module notes), checking the configuration first.
 pub fn build_scene(cfg: &SceneConfig) -> Result<Scene> {
     cfg.validate()?;
-    let h = cfg.particles.spacing;
-    let sigma = cfg.particles.sigma();
-    let spread2 = viscous_spread2(cfg);
-    let estimate: f64 = cfg.vortices.iter().map(|v| PI * (seeding_radius(v, spread2) / h + 1.0).powi(2)).sum();
+    seed_vortices(&cfg.vortices, cfg.particles.spacing, cfg.particles.sigma(), viscous_spread2(cfg), Core::Blurred)
+}
+
+/// How a lattice of Gaussian particles represents a smooth vortex core.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Core {
+    /// Γ_i = ω(x_i) h² (Eq. 31): the particle field is ω blurred by the particle core, a
+    /// Lamb–Oseen core r_c becoming √(r_c² + 2σ²) (pure-Lagrangian scenes, whose reports
+    /// compare against that).
+    Blurred,
+    /// The particle field is the vortex itself: a Lamb–Oseen vortex is seeded with core
+    /// √(r_c² − 2σ²), which the particle blur widens back to r_c exactly (a Gaussian
+    /// convolved with a Gaussian). Coupled solvers need this: any difference between the
+    /// particle field and the vortex is left to the mesh, which smears it. Other models are
+    /// seeded as with `Blurred` (their blur is O(σ²/r_c²); Eq. 32 would remove it).
+    Exact,
+}
+
+/// Lattice particles for `vortices` (see the module notes): spacing `h` (m), core `sigma`
+/// (m), seeding radii widened by the viscous spread `spread2` = 4ν t_end (m²).
+pub fn seed_vortices(vortices: &[VortexConfig], h: f64, sigma: f64, spread2: f64, core: Core) -> Result<Scene> {
+    let estimate: f64 = vortices.iter().map(|v| PI * (seeding_radius(v, spread2) / h + 1.0).powi(2)).sum();
     if estimate > MAX_PARTICLES as f64 {
         return Err(VpmError::InvalidOption {
             name: "particles.spacing",
@@ -117,11 +135,27 @@ pub fn build_scene(cfg: &SceneConfig) -> Result<Scene> {
     }
     let mut particles = Particles::with_capacity(estimate as usize);
     let mut labels = Vec::with_capacity(estimate as usize);
-    for (k, v) in cfg.vortices.iter().enumerate() {
+    for (k, v) in vortices.iter().enumerate() {
         if v.kind == VortexKind::Point {
             particles.push(v.x, v.y, v.gamma, sigma);
             labels.push(k);
             continue;
+        }
+        let mut seeded = *v;
+        if core == Core::Exact && v.kind == VortexKind::LambOseen {
+            let rc = v.core_radius.unwrap_or(0.0);
+            let s2 = rc * rc - 2.0 * sigma * sigma;
+            if s2 <= 0.0 {
+                return Err(VpmError::InvalidOption {
+                    name: "particles.sigma",
+                    value: sigma.to_string(),
+                    reason: format!(
+                        "vortex {k}: a Lamb–Oseen core r_c = {rc} needs σ < r_c/√2 = {:.4e} to be represented exactly",
+                        rc / std::f64::consts::SQRT_2
+                    ),
+                });
+            }
+            seeded.core_radius = Some(s2.sqrt());
         }
         let r = seeding_radius(v, spread2);
         let m = (r / h).floor() as i64;
@@ -132,7 +166,7 @@ pub fn build_scene(cfg: &SceneConfig) -> Result<Scene> {
                 let r2 = dx * dx + dy * dy;
                 if r2 <= r2_max {
                     // Eq. 31: Γ_i = ω(x_i) h².
-                    particles.push(v.x + dx, v.y + dy, vortex_vorticity(v, r2) * h * h, sigma);
+                    particles.push(v.x + dx, v.y + dy, vortex_vorticity(&seeded, r2) * h * h, sigma);
                     labels.push(k);
                 }
             }

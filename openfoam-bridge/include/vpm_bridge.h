@@ -1,0 +1,88 @@
+/* C ABI of rust-vpm for the OpenFOAM split-velocity solvers (openfoam-bridge/src/lib.rs).
+ *
+ * Every call returns VPM_OK (0) or an error status and, on error, leaves a message naming
+ * what and where, read with vpm_last_error() (valid until the next failing call on the same
+ * thread). No Rust panic crosses this boundary: it becomes VPM_PANIC.
+ * Arrays are caller-owned doubles of the stated length. SI units; 2D (x, y).
+ * Equations: Huntley, Jones & Gaitonde, J. Aircraft 2019.
+ */
+#ifndef VPM_BRIDGE_H
+#define VPM_BRIDGE_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define VPM_OK 0
+#define VPM_ERROR 1
+#define VPM_PANIC 2
+
+/* Bits of `wants` in vpm_point_set_create. */
+#define VPM_WANT_GRADIENT 1
+#define VPM_WANT_LAPLACIAN 2
+#define VPM_WANT_VORTICITY 4
+
+typedef struct VpmSolver VpmSolver;
+
+/* The CFD's remaining velocity u~ at n points: fill u, v (m/s) and inside (1 in the mesh,
+ * 0 outside). Return 0 on success. */
+typedef int (*vpm_sampler)(void* ctx, size_t n, const double* x, const double* y,
+                           double* u, double* v, unsigned char* inside);
+
+const char* vpm_last_error(void);
+
+/* A solver from a coupling file (constant/vpmProperties.toml), the CFD's laminar viscosity
+ * nu (m2/s) and the run's duration (s, widens the seeding radius for viscous spreading). */
+int vpm_create(const char* path, double nu, double duration, VpmSolver** out);
+void vpm_destroy(VpmSolver* solver);
+/* One line naming the active components, NUL-terminated into buf[len]. */
+int vpm_describe(const VpmSolver* solver, char* buf, size_t len);
+
+int vpm_particle_count(const VpmSolver* solver, size_t* n);
+int vpm_removed_count(const VpmSolver* solver, size_t* n);
+int vpm_get_particles(const VpmSolver* solver, size_t n,
+                      double* x, double* y, double* gamma, double* sigma);
+int vpm_add_particles(VpmSolver* solver, size_t n, const double* x, const double* y,
+                      const double* gamma, const double* sigma);
+/* CSV x,y,gamma,sigma, written atomically; read replaces all particles (restart). */
+int vpm_write_particles(const VpmSolver* solver, const char* path);
+int vpm_read_particles(VpmSolver* solver, const char* path);
+
+/* RK4 (Eq. 7) with PSE (Eq. 8) from t to t + dt, particles moving with u^_p plus u~ from
+ * the sampler (the free stream of the config where a stage point is outside the mesh);
+ * then particles the sampler finds outside are removed. On error nothing changes. */
+int vpm_advance(VpmSolver* solver, double t, double dt, vpm_sampler sampler, void* ctx);
+
+/* u^ (Eq. 9) at m points; where not NULL: grad[4k..4k+3] = du/dx, du/dy, dv/dx, dv/dy
+ * (Eq. 25), omega^ (Eqs. 4-6), Laplacian of u^. */
+int vpm_induce(const VpmSolver* solver, size_t m, const double* x, const double* y,
+               double* u, double* v, double* grad, double* omega, double* lap_x, double* lap_y);
+
+/* Fixed points (cell/face centres) evaluated together at each time level; the backward
+ * difference of u^ (Eqs. 23-24) uses the set's last three levels. */
+int vpm_point_set_create(VpmSolver* solver, size_t m, const double* x, const double* y,
+                         int wants, size_t* id);
+/* A later time starts a new level, the same time re-evaluates, an earlier one resets. */
+int vpm_point_set_update(VpmSolver* solver, size_t id, double time);
+int vpm_point_set_velocity(const VpmSolver* solver, size_t id, size_t m, double* u, double* v);
+int vpm_point_set_vorticity(const VpmSolver* solver, size_t id, size_t m, double* omega);
+/* f = -s_m(u^) + nu Lap(u^) (Eq. 14, per unit mass) with u~ at the points (previous level). */
+int vpm_point_set_sources(const VpmSolver* solver, size_t id, size_t m,
+                          const double* u_tilde, const double* v_tilde, double* fx, double* fy);
+
+/* Segments a -> b (owner to neighbour cell centre of each face) along which f is
+ * integrated by 3-point Gauss: out[k] = integral of f . dl (m2/s2), u~ given at both ends. */
+int vpm_segment_set_create(VpmSolver* solver, size_t n, const double* ax, const double* ay,
+                           const double* bx, const double* by, size_t* id);
+int vpm_segment_set_update(VpmSolver* solver, size_t id, double time);
+int vpm_segment_set_sources(const VpmSolver* solver, size_t id, size_t n,
+                            const double* u_tilde_a, const double* v_tilde_a,
+                            const double* u_tilde_b, const double* v_tilde_b, double* out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,205 @@
+//! The particle side of a coupled split-velocity solver: the particles, their motion with
+//! the total local velocity (Eq. 7 with u_ext = ũ from the mesh), PSE diffusion with the
+//! CFD's viscosity (Eq. 8), and the removal of particles that leave the mesh.
+//!
+//! The CFD code owns time: it calls [`Coupler::advance`] once per time step with a sampler
+//! of ũ, then evaluates û and the sources at its points ([`crate::split_velocity`]).
+
+use crate::config::CouplingConfig;
+use crate::diffusion::Diffusion;
+use crate::error::{Result, VpmError};
+use crate::evaluate::EvalOptions;
+use crate::integrate::{ExternalVelocity, Stepper};
+use crate::scene::{seed_vortices, Core};
+use crate::Particles;
+
+/// Particles of a coupled solver and how they move.
+#[derive(Debug, Clone)]
+pub struct Coupler {
+    config: CouplingConfig,
+    particles: Particles,
+    stepper: Stepper,
+    /// Particles removed because they left the mesh, in total.
+    removed: usize,
+}
+
+impl Coupler {
+    /// Seed the configured vortices (their cores represented exactly, see
+    /// [`Core::Exact`]) for a run with laminar viscosity `nu` (m²/s) lasting `duration` (s),
+    /// which widens the seeding radius for viscous spreading.
+    pub fn new(config: CouplingConfig, nu: f64, duration: f64) -> Result<Self> {
+        if !(nu.is_finite() && nu >= 0.0) {
+            return Err(VpmError::InvalidOption { name: "nu", value: nu.to_string(), reason: "must be finite and >= 0".into() });
+        }
+        if !(duration.is_finite() && duration >= 0.0) {
+            return Err(VpmError::InvalidOption {
+                name: "duration",
+                value: duration.to_string(),
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+        let (h, sigma) = (config.particles.spacing, config.particles.sigma());
+        let diffuse = config.diffusion.enabled && nu > 0.0;
+        let spread2 = if diffuse { 4.0 * nu * duration } else { 0.0 };
+        let particles = seed_vortices(&config.vortices, h, sigma, spread2, Core::Exact)?.particles;
+        let diffusion = if diffuse { Some(Diffusion::for_lattice(nu, h, sigma)?) } else { None };
+        let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?;
+        Ok(Coupler { config, particles, stepper, removed: 0 })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &CouplingConfig {
+        &self.config
+    }
+
+    /// The particles.
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Replace all particles (a restart).
+    pub fn set_particles(&mut self, p: Particles) -> Result<()> {
+        p.validate()?;
+        self.particles = p;
+        Ok(())
+    }
+
+    /// Append particles (validated first; on error nothing is added).
+    pub fn add_particles(&mut self, p: &Particles) -> Result<()> {
+        p.validate()?;
+        self.particles.x.extend_from_slice(&p.x);
+        self.particles.y.extend_from_slice(&p.y);
+        self.particles.gamma.extend_from_slice(&p.gamma);
+        self.particles.sigma.extend_from_slice(&p.sigma);
+        Ok(())
+    }
+
+    /// Options for evaluations of the particle field at CFD points.
+    pub fn eval_options(&self, gradient: bool) -> EvalOptions {
+        EvalOptions { gradient, ..self.config.fmm.eval_options() }
+    }
+
+    /// PSE, if active.
+    pub fn diffusion(&self) -> Option<&Diffusion> {
+        self.stepper.diffusion()
+    }
+
+    /// Advance the particles from `t` to `t + dt` (s) by RK4 (Eq. 7) with PSE (Eq. 8),
+    /// moving with û_p plus `u_tilde`, the CFD's remaining velocity.
+    pub fn advance(&mut self, t: f64, dt: f64, u_tilde: &dyn ExternalVelocity) -> Result<()> {
+        if let Some(d) = self.stepper.diffusion() {
+            if dt > d.max_stable_dt() {
+                return Err(VpmError::InvalidOption {
+                    name: "dt",
+                    value: dt.to_string(),
+                    reason: format!(
+                        "PSE diffusion with ν = {} and ε = √2σ = {:.4e} is stable only for dt <= {:.4e}",
+                        d.nu,
+                        d.epsilon,
+                        d.max_stable_dt()
+                    ),
+                });
+            }
+        }
+        self.stepper.step(&mut self.particles, t, dt, u_tilde)
+    }
+
+    /// Remove the particles whose `keep` flag is false (they left the mesh); returns how
+    /// many went.
+    pub fn remove(&mut self, keep: &[bool]) -> Result<usize> {
+        let n = self.particles.len();
+        if keep.len() != n {
+            return Err(VpmError::LengthMismatch { what: "keep flags", got: keep.len(), expected: n });
+        }
+        let p = &mut self.particles;
+        let mut k = 0;
+        for i in 0..n {
+            if keep[i] {
+                p.x[k] = p.x[i];
+                p.y[k] = p.y[i];
+                p.gamma[k] = p.gamma[i];
+                p.sigma[k] = p.sigma[i];
+                k += 1;
+            }
+        }
+        for col in [&mut p.x, &mut p.y, &mut p.gamma, &mut p.sigma] {
+            col.truncate(k);
+        }
+        self.removed += n - k;
+        Ok(n - k)
+    }
+
+    /// Particles removed so far.
+    pub fn removed_total(&self) -> usize {
+        self.removed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::evaluate::induce;
+    use crate::scene::lamb_oseen_velocity;
+    use crate::FreeStream;
+    use std::path::Path;
+
+    const CASE: &str = "[particles]\nspacing = 0.02\noverlap = 1.0\n[fmm]\ntol = 1e-8\n[free_stream]\nu = 1.0\n\
+                        [[vortex]]\nkind = \"lamb-oseen\"\nx = 0.0\ny = 0.0\ngamma = 0.5\ncore_radius = 0.1\n";
+
+    /// The seeded particle field is the Lamb–Oseen vortex itself (core not blurred by σ).
+    #[test]
+    fn seeded_velocity_is_the_exact_vortex() {
+        let cfg = CouplingConfig::from_toml_str(CASE, Path::new("vpmProperties.toml")).unwrap();
+        let c = Coupler::new(cfg, 1e-4, 0.0).unwrap();
+        let xs: Vec<f64> = (0..60).map(|k| 0.005 + 0.01 * k as f64).collect();
+        let ys = vec![0.0; xs.len()];
+        let ind = induce(c.particles(), &xs, &ys, &c.eval_options(false)).unwrap().induced;
+        let peak = 0.5 / (2.0 * std::f64::consts::PI * 0.1) * 0.638;
+        let worst = xs
+            .iter()
+            .enumerate()
+            .map(|(i, &x)| (ind.v[i] - lamb_oseen_velocity(0.5, 0.01, x, 0.0).1).abs() / peak)
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-4, "particle velocity differs from Lamb–Oseen by {worst:.2e} of the peak");
+    }
+
+    #[test]
+    fn no_vortices_means_no_particles_and_defaults_apply() {
+        let cfg = CouplingConfig::from_toml_str("[particles]\nspacing = 0.01\n", Path::new("p.toml")).unwrap();
+        assert_eq!(cfg.particles.sigma(), 0.01);
+        assert!(cfg.diffusion.enabled);
+        let c = Coupler::new(cfg, 1e-3, 1.0).unwrap();
+        assert!(c.particles().is_empty());
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_cores_are_located() {
+        let e = CouplingConfig::from_toml_str("[particles]\nspacing = 0.01\nsigmaa = 2\n", Path::new("p.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("p.toml:3:1:") && e.contains("did you mean `sigma`"), "{e}");
+        let cfg = CouplingConfig::from_toml_str(&CASE.replace("core_radius = 0.1", "core_radius = 0.02"), Path::new("p"))
+            .unwrap();
+        let e = Coupler::new(cfg, 0.0, 0.0).unwrap_err().to_string();
+        assert!(e.contains("needs σ < r_c/√2"), "{e}");
+    }
+
+    /// Convected by a uniform ũ the vortex moves at that speed; removal counts particles.
+    #[test]
+    fn particles_move_with_the_remaining_velocity_and_are_removed_outside() {
+        let cfg = CouplingConfig::from_toml_str(CASE, Path::new("p")).unwrap();
+        let mut c = Coupler::new(cfg, 0.0, 0.0).unwrap();
+        let g0 = c.particles().total_circulation();
+        let cx = |p: &Particles| p.x.iter().zip(&p.gamma).map(|(x, g)| x * g).sum::<f64>() / p.total_circulation();
+        for k in 0..10 {
+            c.advance(0.01 * k as f64, 0.01, &FreeStream { u: 1.0, v: 0.0 }).unwrap();
+        }
+        assert!((cx(c.particles()) - 0.1).abs() < 1e-10, "centroid at {}", cx(c.particles()));
+        let keep: Vec<bool> = c.particles().x.iter().map(|&x| x < 0.1).collect();
+        let gone = keep.iter().filter(|k| !**k).count();
+        assert_eq!(c.remove(&keep).unwrap(), gone);
+        assert_eq!(c.removed_total(), gone);
+        assert!(c.particles().x.iter().all(|&x| x < 0.1));
+        assert!(c.particles().total_circulation() < g0);
+    }
+}

@@ -1,0 +1,456 @@
+//! Split-velocity sources (Eqs. 13–15, 20–25) at fixed points of a CFD mesh.
+//!
+//! With u = ũ + û (Eq. 10) and û the particle velocity, the incompressible momentum
+//! equation for ũ per unit mass reads
+//!
+//!   ∂ũ/∂t + ∇·((ũ + û) ũ) = −∇p + ν∇²ũ + f,   f = −s_m(û) + ν∇²û,
+//!   s_m(û) = ∂û/∂t + ((ũ + û)·∇)û                                   (Eq. 14, ρ = 1)
+//!
+//! (∇·û = 0 for particle velocities, so ∇·((ũ+û)û) = ((ũ+û)·∇)û). The ν∇²û term puts the
+//! viscous stress on the total velocity, the paper's remark after Eq. 15. ∇û and ∇²û come
+//! from the particles (Eq. 25 and the Laplacian kernel), never from the mesh.
+//!
+//! ∂û/∂t at a fixed point is the backward difference of û at three time levels (Eqs. 23–24),
+//! written for a variable step as OpenFOAM's `backward` scheme does, so the total velocity's
+//! time derivative ∂ũ/∂t + ∂û/∂t is discretised by one scheme; with only two levels (the
+//! first step, or after a restart) it is Euler's, as OpenFOAM's `backward` starts.
+//!
+//! A [`PointSet`] holds the points (cell centres, face centres), their û history and the
+//! latest evaluation; a [`SegmentSet`] integrates f along straight segments (between the two
+//! cell centres of each face) by 3-point Gauss–Legendre quadrature, which a finite-volume
+//! solver turns into a face-normal force balanced against snGrad(p).
+
+use crate::error::{Result, VpmError};
+use crate::evaluate::{induce, EvalOptions, Gradient};
+use crate::vorticity::{laplacian_at, vorticity_at};
+use crate::Particles;
+
+/// What a [`PointSet`] evaluates besides û.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Wants {
+    /// ∇û (Eq. 25), needed by the source.
+    pub gradient: bool,
+    /// ∇²û, needed by the source's viscous term.
+    pub laplacian: bool,
+    /// ω̂, for output.
+    pub vorticity: bool,
+}
+
+impl Wants {
+    /// Everything the momentum source needs.
+    pub const SOURCE: Wants = Wants { gradient: true, laplacian: true, vorticity: false };
+    /// Velocity only (face fluxes, cell values).
+    pub const VELOCITY: Wants = Wants { gradient: false, laplacian: false, vorticity: false };
+}
+
+/// Fixed points with the particle field evaluated at the latest time level and û kept at
+/// the two levels before it.
+#[derive(Debug, Clone)]
+pub struct PointSet {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    wants: Wants,
+    /// Time (s) of the latest evaluation, if any.
+    time: Option<f64>,
+    /// û, v̂ (m/s) at the latest level.
+    u: Vec<f64>,
+    v: Vec<f64>,
+    gradient: Option<Gradient>,
+    laplacian: Option<(Vec<f64>, Vec<f64>)>,
+    vorticity: Option<Vec<f64>>,
+    /// (time, û, v̂) at earlier levels, newest first; at most two.
+    old: Vec<(f64, Vec<f64>, Vec<f64>)>,
+}
+
+impl PointSet {
+    /// Points (x, y) (m), all finite.
+    pub fn new(x: Vec<f64>, y: Vec<f64>, wants: Wants) -> Result<Self> {
+        if x.len() != y.len() {
+            return Err(VpmError::LengthMismatch { what: "point y", got: y.len(), expected: x.len() });
+        }
+        crate::evaluate::validate_targets(&x, &y)?;
+        Ok(PointSet {
+            x,
+            y,
+            wants,
+            time: None,
+            u: Vec::new(),
+            v: Vec::new(),
+            gradient: None,
+            laplacian: None,
+            vorticity: None,
+            old: Vec::new(),
+        })
+    }
+
+    /// Number of points.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// True if there are no points.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// The points' x and y (m).
+    pub fn points(&self) -> (&[f64], &[f64]) {
+        (&self.x, &self.y)
+    }
+
+    /// Evaluate the particle field at time `time` (s). A later time than the last one starts
+    /// a new level (the last one becomes history); the same time re-evaluates the current
+    /// level (an outer iteration); an earlier time (a restart) clears the history.
+    pub fn update(&mut self, particles: &Particles, tol: f64, method: crate::Method, time: f64) -> Result<()> {
+        if !time.is_finite() {
+            return Err(VpmError::InvalidOption { name: "time", value: time.to_string(), reason: "must be finite".into() });
+        }
+        match self.time {
+            Some(t) if time > t => {
+                let u = std::mem::take(&mut self.u);
+                let v = std::mem::take(&mut self.v);
+                self.old.insert(0, (t, u, v));
+                self.old.truncate(2);
+            }
+            Some(t) if time < t => self.old.clear(),
+            _ => {}
+        }
+        let opts = EvalOptions { tol, gradient: self.wants.gradient, method };
+        let ind = induce(particles, &self.x, &self.y, &opts)?.induced;
+        self.u = ind.u;
+        self.v = ind.v;
+        self.gradient = ind.gradient;
+        self.laplacian = if self.wants.laplacian { Some(laplacian_at(particles, &self.x, &self.y, tol)?) } else { None };
+        self.vorticity = if self.wants.vorticity { Some(vorticity_at(particles, &self.x, &self.y, tol)?) } else { None };
+        self.time = Some(time);
+        Ok(())
+    }
+
+    /// Time (s) of the latest evaluation.
+    pub fn time(&self) -> Option<f64> {
+        self.time
+    }
+
+    /// û and v̂ (m/s) at the latest level (empty before the first [`PointSet::update`]).
+    pub fn u_hat(&self) -> (&[f64], &[f64]) {
+        (&self.u, &self.v)
+    }
+
+    /// ∇û (1/s) at the latest level, if wanted.
+    pub fn gradient(&self) -> Option<&Gradient> {
+        self.gradient.as_ref()
+    }
+
+    /// ∇²û (1/(m s)) at the latest level, if wanted.
+    pub fn laplacian(&self) -> Option<(&[f64], &[f64])> {
+        self.laplacian.as_ref().map(|(a, b)| (a.as_slice(), b.as_slice()))
+    }
+
+    /// ω̂ (1/s) at the latest level, if wanted.
+    pub fn vorticity(&self) -> Option<&[f64]> {
+        self.vorticity.as_deref()
+    }
+
+    /// Coefficients (c, c₀, c₀₀, Δt) of ∂û/∂t ≈ (c û^{n+1} − c₀ û^n + c₀₀ û^{n−1})/Δt
+    /// (Eqs. 23–24 for a variable step, as OpenFOAM's `backward`); Euler with one old level;
+    /// zero without history.
+    fn ddt_coefficients(&self) -> Option<(f64, f64, f64, f64)> {
+        let t = self.time?;
+        let (t0, _, _) = self.old.first()?;
+        let dt = t - t0;
+        match self.old.get(1) {
+            Some((t00, _, _)) => {
+                let dt0 = t0 - t00;
+                let c = 1.0 + dt / (dt + dt0);
+                let c00 = dt * dt / (dt0 * (dt + dt0));
+                Some((c, c + c00, c00, dt))
+            }
+            None => Some((1.0, 1.0, 0.0, dt)),
+        }
+    }
+
+    /// ∂û/∂t (m/s²) at every point by the backward difference (zero without history).
+    pub fn ddt(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.len();
+        let Some((c, c0, c00, dt)) = self.ddt_coefficients() else {
+            return (vec![0.0; n], vec![0.0; n]);
+        };
+        let (_, u0, v0) = &self.old[0];
+        let older = self.old.get(1);
+        let comb = |cur: &[f64], o0: &[f64], o00: Option<&Vec<f64>>| -> Vec<f64> {
+            (0..n).map(|i| (c * cur[i] - c0 * o0[i] + o00.map_or(0.0, |o| c00 * o[i])) / dt).collect()
+        };
+        (comb(&self.u, u0, older.map(|o| &o.1)), comb(&self.v, v0, older.map(|o| &o.2)))
+    }
+
+    /// The momentum source f = −s_m(û) + ν∇²û (m/s², Eq. 14 with ρ = 1) at every point,
+    /// with ũ (m/s) at the points from the previous time level. Needs `Wants::SOURCE`.
+    pub fn momentum_source(
+        &self,
+        nu: f64,
+        u_tilde: &[f64],
+        v_tilde: &[f64],
+        fx: &mut [f64],
+        fy: &mut [f64],
+    ) -> Result<()> {
+        let n = self.len();
+        for (what, len) in [("u_tilde", u_tilde.len()), ("v_tilde", v_tilde.len()), ("fx", fx.len()), ("fy", fy.len())]
+        {
+            if len != n {
+                return Err(VpmError::LengthMismatch { what, got: len, expected: n });
+            }
+        }
+        let (Some(g), Some((lx, ly))) = (self.gradient.as_ref(), self.laplacian.as_ref()) else {
+            return Err(VpmError::InvalidOption {
+                name: "point set",
+                value: format!("{:?}", self.wants),
+                reason: "the source needs ∇û and ∇²û: build the set with Wants::SOURCE and update it first".into(),
+            });
+        };
+        if !(nu.is_finite() && nu >= 0.0) {
+            return Err(VpmError::InvalidOption { name: "nu", value: nu.to_string(), reason: "must be finite and >= 0".into() });
+        }
+        let (dudt, dvdt) = self.ddt();
+        for i in 0..n {
+            let (ut, vt) = (u_tilde[i], v_tilde[i]);
+            if !(ut.is_finite() && vt.is_finite()) {
+                return Err(VpmError::InvalidTarget { index: i, field: "u_tilde", value: if ut.is_finite() { vt } else { ut } });
+            }
+            // Convecting velocity ũ + û (Eq. 14).
+            let (cu, cv) = (ut + self.u[i], vt + self.v[i]);
+            fx[i] = -(dudt[i] + cu * g.dudx[i] + cv * g.dudy[i]) + nu * lx[i];
+            fy[i] = -(dvdt[i] + cu * g.dvdx[i] + cv * g.dvdy[i]) + nu * ly[i];
+        }
+        Ok(())
+    }
+}
+
+/// 3-point Gauss–Legendre nodes on [0, 1] and weights.
+pub const GAUSS3_NODES: [f64; 3] = [0.112_701_665_379_258_3, 0.5, 0.887_298_334_620_741_7];
+pub const GAUSS3_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
+
+/// Straight segments a_k → b_k along which the momentum source is integrated.
+#[derive(Debug, Clone)]
+pub struct SegmentSet {
+    ax: Vec<f64>,
+    ay: Vec<f64>,
+    bx: Vec<f64>,
+    by: Vec<f64>,
+    /// The Gauss points, three per segment in order.
+    points: PointSet,
+}
+
+impl SegmentSet {
+    /// Segments from (ax, ay) to (bx, by) (m).
+    pub fn new(ax: Vec<f64>, ay: Vec<f64>, bx: Vec<f64>, by: Vec<f64>) -> Result<Self> {
+        let n = ax.len();
+        for (what, len) in [("segment ay", ay.len()), ("segment bx", bx.len()), ("segment by", by.len())] {
+            if len != n {
+                return Err(VpmError::LengthMismatch { what, got: len, expected: n });
+            }
+        }
+        let mut gx = Vec::with_capacity(3 * n);
+        let mut gy = Vec::with_capacity(3 * n);
+        for k in 0..n {
+            for s in GAUSS3_NODES {
+                gx.push(ax[k] + s * (bx[k] - ax[k]));
+                gy.push(ay[k] + s * (by[k] - ay[k]));
+            }
+        }
+        let points = PointSet::new(gx, gy, Wants::SOURCE)?;
+        Ok(SegmentSet { ax, ay, bx, by, points })
+    }
+
+    /// Number of segments.
+    pub fn len(&self) -> usize {
+        self.ax.len()
+    }
+
+    /// True if there are no segments.
+    pub fn is_empty(&self) -> bool {
+        self.ax.is_empty()
+    }
+
+    /// The Gauss points (three per segment).
+    pub fn points(&self) -> &PointSet {
+        &self.points
+    }
+
+    /// Evaluate the particle field at the Gauss points (see [`PointSet::update`]).
+    pub fn update(&mut self, particles: &Particles, tol: f64, method: crate::Method, time: f64) -> Result<()> {
+        self.points.update(particles, tol, method, time)
+    }
+
+    /// ∫_a^b f·dl (m²/s²) along every segment, f the momentum source of
+    /// [`PointSet::momentum_source`], with ũ given at both ends (previous time level) and
+    /// taken linear in between.
+    pub fn line_integrals(
+        &self,
+        nu: f64,
+        u_tilde_a: [&[f64]; 2],
+        u_tilde_b: [&[f64]; 2],
+        out: &mut [f64],
+    ) -> Result<()> {
+        let n = self.len();
+        for (what, len) in [
+            ("u_tilde at a", u_tilde_a[0].len()),
+            ("v_tilde at a", u_tilde_a[1].len()),
+            ("u_tilde at b", u_tilde_b[0].len()),
+            ("v_tilde at b", u_tilde_b[1].len()),
+            ("line integrals", out.len()),
+        ] {
+            if len != n {
+                return Err(VpmError::LengthMismatch { what, got: len, expected: n });
+            }
+        }
+        let mut ut = Vec::with_capacity(3 * n);
+        let mut vt = Vec::with_capacity(3 * n);
+        for k in 0..n {
+            for s in GAUSS3_NODES {
+                ut.push(u_tilde_a[0][k] + s * (u_tilde_b[0][k] - u_tilde_a[0][k]));
+                vt.push(u_tilde_a[1][k] + s * (u_tilde_b[1][k] - u_tilde_a[1][k]));
+            }
+        }
+        let mut fx = vec![0.0; 3 * n];
+        let mut fy = vec![0.0; 3 * n];
+        self.points.momentum_source(nu, &ut, &vt, &mut fx, &mut fy).map_err(|e| match e {
+            // Name the segment, not the Gauss point.
+            VpmError::InvalidTarget { index, field, value } => {
+                VpmError::InvalidTarget { index: index / 3, field, value }
+            }
+            e => e,
+        })?;
+        for k in 0..n {
+            let (dx, dy) = (self.bx[k] - self.ax[k], self.by[k] - self.ay[k]);
+            out[k] = (0..3).map(|s| GAUSS3_WEIGHTS[s] * (fx[3 * k + s] * dx + fy[3 * k + s] * dy)).sum();
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::lamb_oseen_velocity;
+    use crate::Method;
+    use std::f64::consts::PI;
+
+    /// One Gaussian particle is exactly a Lamb–Oseen vortex of core r_c = √2 σ (Eqs. 5, 9).
+    fn vortex_at(x: f64, y: f64, gamma: f64, sigma: f64) -> Particles {
+        Particles::from_columns(vec![x], vec![y], vec![gamma], vec![sigma]).unwrap()
+    }
+
+    /// A vortex carried by a uniform ũ = U: ∂û/∂t = −(U·∇)û, so the source is
+    /// f = −(û·∇)û = (u_θ²/r) r̂, the cyclostrophic pressure gradient ∇p̂, plus ν∇²û.
+    #[test]
+    fn source_of_a_translating_vortex_is_the_cyclostrophic_balance() {
+        let (gamma, sigma, speed) = (0.5, 0.1 / 2f64.sqrt(), 1.0);
+        let rc2 = 2.0 * sigma * sigma;
+        let dt = 1e-3;
+        let xs: Vec<f64> = (0..40).map(|k| 0.02 + 0.01 * k as f64).collect();
+        let ys: Vec<f64> = xs.iter().map(|x| 0.3 * x).collect();
+        let mut set = PointSet::new(xs.clone(), ys.clone(), Wants::SOURCE).unwrap();
+        for step in 0..3 {
+            let t = step as f64 * dt;
+            set.update(&vortex_at(speed * t, 0.0, gamma, sigma), 1e-12, Method::Direct, t).unwrap();
+        }
+        let t = 2.0 * dt;
+        let n = xs.len();
+        let ut = vec![speed; n];
+        let vt = vec![0.0; n];
+        let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
+        set.momentum_source(0.0, &ut, &vt, &mut fx, &mut fy).unwrap();
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            let (dx, dy) = (xs[i] - speed * t, ys[i]);
+            let r = (dx * dx + dy * dy).sqrt();
+            let (u, v) = lamb_oseen_velocity(gamma, rc2, dx, dy);
+            let ut2 = u * u + v * v;
+            let (ex, ey) = (ut2 / r * dx / r, ut2 / r * dy / r);
+            let peak = (gamma / (2.0 * PI)).powi(2) / rc2.powf(1.5);
+            worst = worst.max(((fx[i] - ex).powi(2) + (fy[i] - ey).powi(2)).sqrt() / peak);
+        }
+        // The backward difference of the translating field errs by O((U Δt / r_c)²).
+        assert!(worst < 2e-3, "source differs from u_θ²/r by {worst:.3e} of the peak");
+    }
+
+    /// The backward difference is second order in Δt; Euler on the first step is first.
+    #[test]
+    fn ddt_is_second_order_with_three_levels() {
+        let (gamma, sigma) = (0.5, 0.07);
+        let xs = vec![0.05, 0.11, -0.08];
+        let ys = vec![0.02, -0.04, 0.09];
+        let exact = |t: f64| {
+            // û at the points for a vortex at (t, 0): ∂û/∂t = −∂û/∂x_point by finite difference.
+            let e = 1e-6;
+            let p0 = vortex_at(t - e, 0.0, gamma, sigma);
+            let p1 = vortex_at(t + e, 0.0, gamma, sigma);
+            let o = EvalOptions { tol: 1e-14, gradient: false, method: Method::Direct };
+            let a = induce(&p0, &xs, &ys, &o).unwrap().induced;
+            let b = induce(&p1, &xs, &ys, &o).unwrap().induced;
+            (0..xs.len()).map(|i| (b.u[i] - a.u[i]) / (2.0 * e)).collect::<Vec<f64>>()
+        };
+        let error = |dt: f64, levels: usize| {
+            let mut set = PointSet::new(xs.clone(), ys.clone(), Wants::VELOCITY).unwrap();
+            for k in 0..levels {
+                // Uneven steps: 0.8 Δt then Δt.
+                let t = [0.0, 0.8 * dt, 1.8 * dt][3 - levels + k];
+                set.update(&vortex_at(t, 0.0, gamma, sigma), 1e-14, Method::Direct, t).unwrap();
+            }
+            let (dudt, _) = set.ddt();
+            let ex = exact(1.8 * dt);
+            (0..xs.len()).map(|i| (dudt[i] - ex[i]).abs()).fold(0.0, f64::max)
+        };
+        let order2 = (error(2e-3, 3) / error(1e-3, 3)).log2();
+        let order1 = (error(2e-3, 2) / error(1e-3, 2)).log2();
+        assert!((order2 - 2.0).abs() < 0.15, "backward order {order2}");
+        assert!((order1 - 1.0).abs() < 0.15, "Euler order {order1}");
+    }
+
+    /// The line integral of f = ∇p̂ between two points is p̂(b) − p̂(a): for a steady vortex
+    /// (ũ = 0, no history) f = −(û·∇)û is a gradient, so the integrals around a closed
+    /// triangle sum to zero and a radial segment gives ∫ u_θ²/r dr.
+    #[test]
+    fn line_integrals_of_the_cyclostrophic_source_are_pressure_differences() {
+        let (gamma, sigma) = (0.5, 0.05);
+        let rc2 = 2.0 * sigma * sigma;
+        let p = vortex_at(0.0, 0.0, gamma, sigma);
+        // A triangle around the core and a radial line from r = 0.02 to 0.3, each cut into
+        // pieces of 0.02 (a fifth of the core) so 3-point Gauss is accurate.
+        let corners = [(0.1, 0.0), (-0.05, 0.09), (-0.05, -0.09), (0.1, 0.0)];
+        let lines: Vec<((f64, f64), (f64, f64))> =
+            corners.windows(2).map(|w| (w[0], w[1])).chain([((0.02, 0.0), (0.3, 0.0))]).collect();
+        let (mut ax, mut ay, mut bx, mut by, mut owner) = (vec![], vec![], vec![], vec![], vec![]);
+        for (l, &((x0, y0), (x1, y1))) in lines.iter().enumerate() {
+            let pieces = (((x1 - x0) as f64).hypot(y1 - y0) / 0.02).ceil() as usize;
+            for k in 0..pieces {
+                let (s0, s1) = (k as f64 / pieces as f64, (k + 1) as f64 / pieces as f64);
+                ax.push(x0 + s0 * (x1 - x0));
+                ay.push(y0 + s0 * (y1 - y0));
+                bx.push(x0 + s1 * (x1 - x0));
+                by.push(y0 + s1 * (y1 - y0));
+                owner.push(l);
+            }
+        }
+        let n = ax.len();
+        let mut seg = SegmentSet::new(ax, ay, bx, by).unwrap();
+        seg.update(&p, 1e-13, Method::Direct, 0.0).unwrap();
+        let zero = vec![0.0; n];
+        let mut out = vec![0.0; n];
+        seg.line_integrals(0.0, [&zero, &zero], [&zero, &zero], &mut out).unwrap();
+        let sum_of = |l: usize| (0..n).filter(|&k| owner[k] == l).map(|k| out[k]).sum::<f64>();
+        let circuit = sum_of(0) + sum_of(1) + sum_of(2);
+        let radial = sum_of(3);
+        // ∫ u_θ²/r dr by a fine midpoint rule.
+        let m = 200_000;
+        let exact: f64 = (0..m)
+            .map(|k| {
+                let r = 0.02 + (k as f64 + 0.5) * 0.28 / m as f64;
+                let (_, v) = lamb_oseen_velocity(gamma, rc2, r, 0.0);
+                v * v / r * 0.28 / m as f64
+            })
+            .sum();
+        assert!(circuit.abs() < 1e-6 * exact, "closed circuit gives {circuit:.3e} (radial {exact:.3e})");
+        assert!((radial - exact).abs() < 1e-6 * exact, "radial integral {radial} vs {exact}");
+    }
+}
