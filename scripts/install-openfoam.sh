@@ -12,7 +12,7 @@ SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 
 need=()
-for p in openfoam openmpi-bin g++ make bzip2 xz-utils dpkg-dev; do
+for p in openfoam openfoam-examples openmpi-bin g++ make bzip2 xz-utils dpkg-dev python3; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
 done
 if [ ${#need[@]} -gt 0 ]; then

@@ -60,15 +60,15 @@ int vpm_advance(VpmSolver* solver, double t, double dt, vpm_sampler sampler, voi
 int vpm_induce(const VpmSolver* solver, size_t m, const double* x, const double* y,
                double* u, double* v, double* grad, double* omega, double* lap_x, double* lap_y);
 
-/* Fixed points (cell/face centres) evaluated together at each time level; the backward
- * difference of u^ (Eqs. 23-24) uses the set's last three levels. */
+/* Fixed points (cell/face centres) evaluated together. du^/dt, for the source, follows by
+ * the chain rule (Eqs. 20-22) from the particle rates of the last vpm_advance. */
 int vpm_point_set_create(VpmSolver* solver, size_t m, const double* x, const double* y,
                          int wants, size_t* id);
-/* A later time starts a new level, the same time re-evaluates, an earlier one resets. */
 int vpm_point_set_update(VpmSolver* solver, size_t id, double time);
 int vpm_point_set_velocity(const VpmSolver* solver, size_t id, size_t m, double* u, double* v);
 int vpm_point_set_vorticity(const VpmSolver* solver, size_t id, size_t m, double* omega);
-/* f = -s_m(u^) + nu Lap(u^) (Eq. 14, per unit mass) with u~ at the points (previous level). */
+/* f = -s_m(u^) + nu Lap(u^) (Eq. 14, per unit mass) with u~ at the points (previous level);
+ * needs a set with VPM_WANT_GRADIENT | VPM_WANT_LAPLACIAN updated after a vpm_advance. */
 int vpm_point_set_sources(const VpmSolver* solver, size_t id, size_t m,
                           const double* u_tilde, const double* v_tilde, double* fx, double* fy);
 

@@ -58,8 +58,48 @@ impl From<VpmError> for Failure {
 
 type Outcome = std::result::Result<(), Failure>;
 
+/// Storage for a C `fenv_t` (32 bytes on x86-64 glibc; generous for other targets).
+#[repr(C, align(16))]
+struct FpEnv([u8; 128]);
+
+extern "C" {
+    fn feholdexcept(envp: *mut FpEnv) -> c_int;
+    fn fesetenv(envp: *const FpEnv) -> c_int;
+}
+
+/// Masks floating-point traps while alive and restores the caller's environment (traps
+/// and flags) on drop. OpenFOAM runs with FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW trapping
+/// (FOAM_SIGFPE), while the kernels compute branch-free, e.g. exp of a large negative
+/// argument in lanes that are then masked out: harmless without traps, SIGFPE with them.
+struct FpTrapsMasked(FpEnv);
+
+impl FpTrapsMasked {
+    fn new() -> Self {
+        let mut env = FpEnv([0; 128]);
+        // SAFETY: `env` is large enough and aligned for fenv_t.
+        unsafe { feholdexcept(&mut env) };
+        FpTrapsMasked(env)
+    }
+}
+
+impl Drop for FpTrapsMasked {
+    fn drop(&mut self) {
+        // SAFETY: restores the environment saved by feholdexcept.
+        unsafe { fesetenv(&self.0) };
+    }
+}
+
+/// rayon's workers inherit the FP environment of the thread that starts them, which might
+/// trap; make each one mask traps for good when it starts.
+fn start_thread_pool() {
+    let _ = rayon::ThreadPoolBuilder::new()
+        .start_handler(|_| std::mem::forget(FpTrapsMasked::new()))
+        .build_global();
+}
+
 /// Run `body`, turning errors and panics into a status and a message prefixed by `call`.
 fn guard(call: &str, body: impl FnOnce() -> Outcome) -> c_int {
+    let _fp = FpTrapsMasked::new();
     match catch_unwind(AssertUnwindSafe(body)) {
         Ok(Ok(())) => VPM_OK,
         Ok(Err(Failure::Vpm(e))) => {
@@ -151,6 +191,7 @@ fn columns(n: usize, x: *const f64, y: *const f64, g: *const f64, s: *const f64)
 #[no_mangle]
 pub extern "C" fn vpm_create(path: *const c_char, nu: f64, duration: f64, out: *mut *mut VpmSolver) -> c_int {
     guard("vpm_create", || {
+        start_thread_pool();
         let out = arg_mut(out, "out")?;
         *out = std::ptr::null_mut();
         let path = path_arg(path, "path")?;
@@ -381,7 +422,9 @@ pub extern "C" fn vpm_advance(solver: *mut VpmSolver, t: f64, dt: f64, sampler: 
         }
         let keep: Vec<bool> = inside.iter().map(|&f| f != 0).collect();
         s.coupler.remove(&keep)?;
-        Ok(())
+        // The rates at t + dt, for ∂û/∂t by the chain rule (Eqs. 20–22).
+        let kept = |w: &[f64]| w.iter().zip(&keep).filter(|(_, &k)| k).map(|(x, _)| *x).collect::<Vec<f64>>();
+        Ok(s.coupler.update_rates(&kept(&u), &kept(&v))?)
     })
 }
 
@@ -460,15 +503,15 @@ pub extern "C" fn vpm_point_set_create(
     })
 }
 
-/// Evaluate point set `id` at time `time` (s): a later time starts a new level for the
-/// backward ∂û/∂t, the same time re-evaluates, an earlier one clears the history.
+/// Evaluate point set `id` at time `time` (s), with ∂û/∂t by the chain rule from the
+/// particle rates of the last `vpm_advance` (zero before the first).
 #[no_mangle]
 pub extern "C" fn vpm_point_set_update(solver: *mut VpmSolver, id: usize, time: f64) -> c_int {
     guard("vpm_point_set_update", || {
         let s = arg_mut(solver, "solver")?;
         point_set(s, id)?;
         let (tol, method) = (s.coupler.config().fmm.tol, s.coupler.config().fmm.method);
-        Ok(s.point_sets[id].update(s.coupler.particles(), tol, method, time)?)
+        Ok(s.point_sets[id].update(s.coupler.particles(), s.coupler.rates(), tol, method, time)?)
     })
 }
 
@@ -505,7 +548,8 @@ pub extern "C" fn vpm_point_set_vorticity(solver: *const VpmSolver, id: usize, m
 }
 
 /// The momentum source f = −s_m(û) + ν∇²û (m/s², Eq. 14) at the points of set `id`
-/// (created with gradient and Laplacian), with ũ (m/s) at the points from the previous level.
+/// (created with gradient and Laplacian, updated after a `vpm_advance`), with ũ (m/s) at
+/// the points from the previous level.
 #[no_mangle]
 pub extern "C" fn vpm_point_set_sources(
     solver: *const VpmSolver,
@@ -556,14 +600,14 @@ pub extern "C" fn vpm_segment_set_create(
     })
 }
 
-/// Evaluate segment set `id` at time `time` (s) (levels as in `vpm_point_set_update`).
+/// Evaluate segment set `id` at time `time` (s) (see `vpm_point_set_update`).
 #[no_mangle]
 pub extern "C" fn vpm_segment_set_update(solver: *mut VpmSolver, id: usize, time: f64) -> c_int {
     guard("vpm_segment_set_update", || {
         let s = arg_mut(solver, "solver")?;
         segment_set(s, id)?;
         let (tol, method) = (s.coupler.config().fmm.tol, s.coupler.config().fmm.method);
-        Ok(s.segment_sets[id].update(s.coupler.particles(), tol, method, time)?)
+        Ok(s.segment_sets[id].update(s.coupler.particles(), s.coupler.rates(), tol, method, time)?)
     })
 }
 
@@ -698,6 +742,11 @@ mod tests {
         assert_eq!(vpm_segment_set_update(h, id, 0.0), VPM_OK, "{}", last());
         let z = [0.0; 2];
         let mut out = [0.0; 2];
+        let rc = vpm_segment_set_sources(h, id, 2, z.as_ptr(), z.as_ptr(), z.as_ptr(), z.as_ptr(), out.as_mut_ptr());
+        assert_eq!(rc, VPM_ERROR, "no rates before the first advance");
+        assert!(last().contains("rates"), "{}", last());
+        assert_eq!(vpm_advance(h, 0.0, 0.01, Some(uniform_inside_x_below_half), null_mut()), VPM_OK, "{}", last());
+        assert_eq!(vpm_segment_set_update(h, id, 0.01), VPM_OK, "{}", last());
         let rc = vpm_segment_set_sources(h, id, 2, z.as_ptr(), z.as_ptr(), z.as_ptr(), z.as_ptr(), out.as_mut_ptr());
         assert_eq!(rc, VPM_OK, "{}", last());
         // SAFETY: h is live.

@@ -11,7 +11,8 @@ use crate::error::{Result, VpmError};
 use crate::evaluate::EvalOptions;
 use crate::integrate::{ExternalVelocity, Stepper};
 use crate::scene::{seed_vortices, Core};
-use crate::Particles;
+use crate::split_velocity::ParticleRates;
+use crate::{induce_self, Particles};
 
 /// Particles of a coupled solver and how they move.
 #[derive(Debug, Clone)]
@@ -21,6 +22,9 @@ pub struct Coupler {
     stepper: Stepper,
     /// Particles removed because they left the mesh, in total.
     removed: usize,
+    /// dx/dt, dy/dt (m/s) and dΓ/dt (m²/s²) of every particle at the current state, once
+    /// known ([`Coupler::update_rates`]).
+    rates: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
 }
 
 impl Coupler {
@@ -44,7 +48,7 @@ impl Coupler {
         let particles = seed_vortices(&config.vortices, h, sigma, spread2, Core::Exact)?.particles;
         let diffusion = if diffuse { Some(Diffusion::for_lattice(nu, h, sigma)?) } else { None };
         let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?;
-        Ok(Coupler { config, particles, stepper, removed: 0 })
+        Ok(Coupler { config, particles, stepper, removed: 0, rates: None })
     }
 
     /// The configuration.
@@ -61,12 +65,14 @@ impl Coupler {
     pub fn set_particles(&mut self, p: Particles) -> Result<()> {
         p.validate()?;
         self.particles = p;
+        self.rates = None;
         Ok(())
     }
 
     /// Append particles (validated first; on error nothing is added).
     pub fn add_particles(&mut self, p: &Particles) -> Result<()> {
         p.validate()?;
+        self.rates = None;
         self.particles.x.extend_from_slice(&p.x);
         self.particles.y.extend_from_slice(&p.y);
         self.particles.gamma.extend_from_slice(&p.gamma);
@@ -101,7 +107,33 @@ impl Coupler {
                 });
             }
         }
+        self.rates = None;
         self.stepper.step(&mut self.particles, t, dt, u_tilde)
+    }
+
+    /// Compute the particles' rates at the current state: dx/dt = û_p + `u_tilde` (Eq. 21;
+    /// `u_tilde` is ũ at each particle) and dΓ/dt by PSE (Eq. 8).
+    pub fn update_rates(&mut self, u_tilde: &[f64], v_tilde: &[f64]) -> Result<()> {
+        let n = self.particles.len();
+        for (what, len) in [("u_tilde at particles", u_tilde.len()), ("v_tilde at particles", v_tilde.len())] {
+            if len != n {
+                return Err(VpmError::LengthMismatch { what, got: len, expected: n });
+            }
+        }
+        let own = induce_self(&self.particles, &self.eval_options(false))?.induced;
+        let u = (0..n).map(|i| own.u[i] + u_tilde[i]).collect();
+        let v = (0..n).map(|i| own.v[i] + v_tilde[i]).collect();
+        let mut dgamma = vec![0.0; n];
+        if let Some(d) = self.stepper.diffusion() {
+            d.rate(&self.particles, &mut dgamma)?;
+        }
+        self.rates = Some((u, v, dgamma));
+        Ok(())
+    }
+
+    /// The rates of [`Coupler::update_rates`], if current.
+    pub fn rates(&self) -> Option<ParticleRates<'_>> {
+        self.rates.as_ref().map(|(u, v, dgamma)| ParticleRates { u, v, dgamma })
     }
 
     /// Remove the particles whose `keep` flag is false (they left the mesh); returns how
@@ -124,6 +156,9 @@ impl Coupler {
         }
         for col in [&mut p.x, &mut p.y, &mut p.gamma, &mut p.sigma] {
             col.truncate(k);
+        }
+        if k < n {
+            self.rates = None;
         }
         self.removed += n - k;
         Ok(n - k)

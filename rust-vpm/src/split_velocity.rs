@@ -10,10 +10,19 @@
 //! viscous stress on the total velocity, the paper's remark after Eq. 15. ∇û and ∇²û come
 //! from the particles (Eq. 25 and the Laplacian kernel), never from the mesh.
 //!
-//! ∂û/∂t at a fixed point is the backward difference of û at three time levels (Eqs. 23–24),
-//! written for a variable step as OpenFOAM's `backward` scheme does, so the total velocity's
-//! time derivative ∂ũ/∂t + ∂û/∂t is discretised by one scheme; with only two levels (the
-//! first step, or after a restart) it is Euler's, as OpenFOAM's `backward` starts.
+//! ∂û/∂t at a fixed point follows from the particles by the chain rule (Eqs. 20–22):
+//! û(x) = Σ_i Γ_i K(x − x_i), so
+//!
+//!   ∂û/∂t(x) = Σ_i Γ̇_i K(x − x_i) − Σ_i Γ_i (u_i·∇) K(x − x_i)
+//!            = û[Γ̇](x) − ∂_x û[Γu](x) − ∂_y û[Γv](x),
+//!
+//! where û[q] is the velocity induced by the particles carrying strengths q_i instead of Γ_i,
+//! u_i = dx_i/dt the particle velocity (Eq. 21) and Γ̇_i the PSE rate (Eq. 8). The paper
+//! takes the strength term by a backward difference in Γ (Eqs. 23–24); with the PSE rate at
+//! hand it is exact. A backward difference of û itself at fixed points, the alternative,
+//! errs by O((UΔt/r_c)²) for a vortex crossing a third of its core per step; that error is
+//! not a gradient, so the pressure cannot absorb it and it turned into spurious ũ vorticity
+//! (3% of the peak after the first, Euler, step of the convected-vortex scene, growing after).
 //!
 //! A [`PointSet`] holds the points (cell centres, face centres), their û history and the
 //! latest evaluation; a [`SegmentSet`] integrates f along straight segments (between the two
@@ -21,7 +30,7 @@
 //! solver turns into a face-normal force balanced against snGrad(p).
 
 use crate::error::{Result, VpmError};
-use crate::evaluate::{induce, EvalOptions, Gradient};
+use crate::evaluate::{induce, EvalOptions, Gradient, Method};
 use crate::vorticity::{laplacian_at, vorticity_at};
 use crate::Particles;
 
@@ -43,8 +52,15 @@ impl Wants {
     pub const VELOCITY: Wants = Wants { gradient: false, laplacian: false, vorticity: false };
 }
 
-/// Fixed points with the particle field evaluated at the latest time level and û kept at
-/// the two levels before it.
+/// How the particles change: dx_i/dt (m/s, Eq. 21) and dΓ_i/dt (m²/s², Eq. 8).
+#[derive(Debug, Clone, Copy)]
+pub struct ParticleRates<'a> {
+    pub u: &'a [f64],
+    pub v: &'a [f64],
+    pub dgamma: &'a [f64],
+}
+
+/// Fixed points with the particle field evaluated at the latest time.
 #[derive(Debug, Clone)]
 pub struct PointSet {
     x: Vec<f64>,
@@ -52,14 +68,14 @@ pub struct PointSet {
     wants: Wants,
     /// Time (s) of the latest evaluation, if any.
     time: Option<f64>,
-    /// û, v̂ (m/s) at the latest level.
+    /// û, v̂ (m/s).
     u: Vec<f64>,
     v: Vec<f64>,
     gradient: Option<Gradient>,
     laplacian: Option<(Vec<f64>, Vec<f64>)>,
     vorticity: Option<Vec<f64>>,
-    /// (time, û, v̂) at earlier levels, newest first; at most two.
-    old: Vec<(f64, Vec<f64>, Vec<f64>)>,
+    /// ∂û/∂t, ∂v̂/∂t (m/s²) by the chain rule (with the source).
+    ddt: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl PointSet {
@@ -79,7 +95,7 @@ impl PointSet {
             gradient: None,
             laplacian: None,
             vorticity: None,
-            old: Vec::new(),
+            ddt: None,
         })
     }
 
@@ -98,22 +114,18 @@ impl PointSet {
         (&self.x, &self.y)
     }
 
-    /// Evaluate the particle field at time `time` (s). A later time than the last one starts
-    /// a new level (the last one becomes history); the same time re-evaluates the current
-    /// level (an outer iteration); an earlier time (a restart) clears the history.
-    pub fn update(&mut self, particles: &Particles, tol: f64, method: crate::Method, time: f64) -> Result<()> {
+    /// Evaluate the particle field at time `time` (s). With `rates` (needed for the source:
+    /// `Wants::SOURCE`), also ∂û/∂t by the chain rule; without, ∂û/∂t is taken as zero.
+    pub fn update(
+        &mut self,
+        particles: &Particles,
+        rates: Option<ParticleRates>,
+        tol: f64,
+        method: Method,
+        time: f64,
+    ) -> Result<()> {
         if !time.is_finite() {
             return Err(VpmError::InvalidOption { name: "time", value: time.to_string(), reason: "must be finite".into() });
-        }
-        match self.time {
-            Some(t) if time > t => {
-                let u = std::mem::take(&mut self.u);
-                let v = std::mem::take(&mut self.v);
-                self.old.insert(0, (t, u, v));
-                self.old.truncate(2);
-            }
-            Some(t) if time < t => self.old.clear(),
-            _ => {}
         }
         let opts = EvalOptions { tol, gradient: self.wants.gradient, method };
         let ind = induce(particles, &self.x, &self.y, &opts)?.induced;
@@ -122,6 +134,10 @@ impl PointSet {
         self.gradient = ind.gradient;
         self.laplacian = if self.wants.laplacian { Some(laplacian_at(particles, &self.x, &self.y, tol)?) } else { None };
         self.vorticity = if self.wants.vorticity { Some(vorticity_at(particles, &self.x, &self.y, tol)?) } else { None };
+        self.ddt = match (self.wants.gradient, rates) {
+            (true, Some(r)) => Some(chain_rule_ddt(particles, r, &self.x, &self.y, tol, method)?),
+            _ => None,
+        };
         self.time = Some(time);
         Ok(())
     }
@@ -151,40 +167,14 @@ impl PointSet {
         self.vorticity.as_deref()
     }
 
-    /// Coefficients (c, c₀, c₀₀, Δt) of ∂û/∂t ≈ (c û^{n+1} − c₀ û^n + c₀₀ û^{n−1})/Δt
-    /// (Eqs. 23–24 for a variable step, as OpenFOAM's `backward`); Euler with one old level;
-    /// zero without history.
-    fn ddt_coefficients(&self) -> Option<(f64, f64, f64, f64)> {
-        let t = self.time?;
-        let (t0, _, _) = self.old.first()?;
-        let dt = t - t0;
-        match self.old.get(1) {
-            Some((t00, _, _)) => {
-                let dt0 = t0 - t00;
-                let c = 1.0 + dt / (dt + dt0);
-                let c00 = dt * dt / (dt0 * (dt + dt0));
-                Some((c, c + c00, c00, dt))
-            }
-            None => Some((1.0, 1.0, 0.0, dt)),
-        }
-    }
-
-    /// ∂û/∂t (m/s²) at every point by the backward difference (zero without history).
+    /// ∂û/∂t, ∂v̂/∂t (m/s²) at the latest evaluation (zero if it had no rates).
     pub fn ddt(&self) -> (Vec<f64>, Vec<f64>) {
-        let n = self.len();
-        let Some((c, c0, c00, dt)) = self.ddt_coefficients() else {
-            return (vec![0.0; n], vec![0.0; n]);
-        };
-        let (_, u0, v0) = &self.old[0];
-        let older = self.old.get(1);
-        let comb = |cur: &[f64], o0: &[f64], o00: Option<&Vec<f64>>| -> Vec<f64> {
-            (0..n).map(|i| (c * cur[i] - c0 * o0[i] + o00.map_or(0.0, |o| c00 * o[i])) / dt).collect()
-        };
-        (comb(&self.u, u0, older.map(|o| &o.1)), comb(&self.v, v0, older.map(|o| &o.2)))
+        self.ddt.clone().unwrap_or_else(|| (vec![0.0; self.len()], vec![0.0; self.len()]))
     }
 
     /// The momentum source f = −s_m(û) + ν∇²û (m/s², Eq. 14 with ρ = 1) at every point,
-    /// with ũ (m/s) at the points from the previous time level. Needs `Wants::SOURCE`.
+    /// with ũ (m/s) at the points from the previous time level. Needs `Wants::SOURCE` and
+    /// an update with rates.
     pub fn momentum_source(
         &self,
         nu: f64,
@@ -200,17 +190,20 @@ impl PointSet {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: n });
             }
         }
-        let (Some(g), Some((lx, ly))) = (self.gradient.as_ref(), self.laplacian.as_ref()) else {
+        let (Some(g), Some((lx, ly)), Some((dudt, dvdt))) =
+            (self.gradient.as_ref(), self.laplacian.as_ref(), self.ddt.as_ref())
+        else {
             return Err(VpmError::InvalidOption {
                 name: "point set",
                 value: format!("{:?}", self.wants),
-                reason: "the source needs ∇û and ∇²û: build the set with Wants::SOURCE and update it first".into(),
+                reason: "the source needs ∇û, ∇²û and ∂û/∂t: build the set with Wants::SOURCE and update it with \
+                         the particle rates first"
+                    .into(),
             });
         };
         if !(nu.is_finite() && nu >= 0.0) {
             return Err(VpmError::InvalidOption { name: "nu", value: nu.to_string(), reason: "must be finite and >= 0".into() });
         }
-        let (dudt, dvdt) = self.ddt();
         for i in 0..n {
             let (ut, vt) = (u_tilde[i], v_tilde[i]);
             if !(ut.is_finite() && vt.is_finite()) {
@@ -223,6 +216,34 @@ impl PointSet {
         }
         Ok(())
     }
+}
+
+/// ∂û/∂t at the targets by the chain rule (module notes): three evaluations of the same
+/// particles with strengths Γu, Γv (with gradients) and Γ̇.
+fn chain_rule_ddt(
+    particles: &Particles,
+    r: ParticleRates,
+    tx: &[f64],
+    ty: &[f64],
+    tol: f64,
+    method: Method,
+) -> Result<(Vec<f64>, Vec<f64>)> {
+    let n = particles.len();
+    for (what, len) in [("particle u", r.u.len()), ("particle v", r.v.len()), ("particle dgamma", r.dgamma.len())] {
+        if len != n {
+            return Err(VpmError::LengthMismatch { what, got: len, expected: n });
+        }
+    }
+    let with_strength = |q: Vec<f64>| Particles { gamma: q, ..particles.clone() };
+    let g = &particles.gamma;
+    let grad = EvalOptions { tol, gradient: true, method };
+    let a = induce(&with_strength((0..n).map(|i| g[i] * r.u[i]).collect()), tx, ty, &grad)?.induced;
+    let b = induce(&with_strength((0..n).map(|i| g[i] * r.v[i]).collect()), tx, ty, &grad)?.induced;
+    let c = induce(&with_strength(r.dgamma.to_vec()), tx, ty, &EvalOptions { gradient: false, ..grad })?.induced;
+    let (ga, gb) = (a.gradient.expect("gradient requested"), b.gradient.expect("gradient requested"));
+    let dudt = (0..tx.len()).map(|k| c.u[k] - ga.dudx[k] - gb.dudy[k]).collect();
+    let dvdt = (0..tx.len()).map(|k| c.v[k] - ga.dvdx[k] - gb.dvdy[k]).collect();
+    Ok((dudt, dvdt))
 }
 
 /// 3-point Gauss–Legendre nodes on [0, 1] and weights.
@@ -277,8 +298,15 @@ impl SegmentSet {
     }
 
     /// Evaluate the particle field at the Gauss points (see [`PointSet::update`]).
-    pub fn update(&mut self, particles: &Particles, tol: f64, method: crate::Method, time: f64) -> Result<()> {
-        self.points.update(particles, tol, method, time)
+    pub fn update(
+        &mut self,
+        particles: &Particles,
+        rates: Option<ParticleRates>,
+        tol: f64,
+        method: Method,
+        time: f64,
+    ) -> Result<()> {
+        self.points.update(particles, rates, tol, method, time)
     }
 
     /// ∫_a^b f·dl (m²/s²) along every segment, f the momentum source of
@@ -332,7 +360,6 @@ impl SegmentSet {
 mod tests {
     use super::*;
     use crate::scene::lamb_oseen_velocity;
-    use crate::Method;
     use std::f64::consts::PI;
 
     /// One Gaussian particle is exactly a Lamb–Oseen vortex of core r_c = √2 σ (Eqs. 5, 9).
@@ -341,75 +368,78 @@ mod tests {
     }
 
     /// A vortex carried by a uniform ũ = U: ∂û/∂t = −(U·∇)û, so the source is
-    /// f = −(û·∇)û = (u_θ²/r) r̂, the cyclostrophic pressure gradient ∇p̂, plus ν∇²û.
+    /// f = −(û·∇)û = (u_θ²/r) r̂, the cyclostrophic pressure gradient ∇p̂.
     #[test]
     fn source_of_a_translating_vortex_is_the_cyclostrophic_balance() {
         let (gamma, sigma, speed) = (0.5, 0.1 / 2f64.sqrt(), 1.0);
         let rc2 = 2.0 * sigma * sigma;
-        let dt = 1e-3;
         let xs: Vec<f64> = (0..40).map(|k| 0.02 + 0.01 * k as f64).collect();
         let ys: Vec<f64> = xs.iter().map(|x| 0.3 * x).collect();
         let mut set = PointSet::new(xs.clone(), ys.clone(), Wants::SOURCE).unwrap();
-        for step in 0..3 {
-            let t = step as f64 * dt;
-            set.update(&vortex_at(speed * t, 0.0, gamma, sigma), 1e-12, Method::Direct, t).unwrap();
-        }
-        let t = 2.0 * dt;
+        let rates = ParticleRates { u: &[speed], v: &[0.0], dgamma: &[0.0] };
+        set.update(&vortex_at(0.0, 0.0, gamma, sigma), Some(rates), 1e-12, Method::Direct, 0.0).unwrap();
         let n = xs.len();
-        let ut = vec![speed; n];
-        let vt = vec![0.0; n];
         let (mut fx, mut fy) = (vec![0.0; n], vec![0.0; n]);
-        set.momentum_source(0.0, &ut, &vt, &mut fx, &mut fy).unwrap();
+        set.momentum_source(0.0, &vec![speed; n], &vec![0.0; n], &mut fx, &mut fy).unwrap();
+        let peak = (gamma / (2.0 * PI)).powi(2) / rc2.powf(1.5);
         let mut worst: f64 = 0.0;
         for i in 0..n {
-            let (dx, dy) = (xs[i] - speed * t, ys[i]);
-            let r = (dx * dx + dy * dy).sqrt();
+            let (dx, dy) = (xs[i], ys[i]);
+            let r = dx.hypot(dy);
             let (u, v) = lamb_oseen_velocity(gamma, rc2, dx, dy);
             let ut2 = u * u + v * v;
-            let (ex, ey) = (ut2 / r * dx / r, ut2 / r * dy / r);
-            let peak = (gamma / (2.0 * PI)).powi(2) / rc2.powf(1.5);
-            worst = worst.max(((fx[i] - ex).powi(2) + (fy[i] - ey).powi(2)).sqrt() / peak);
+            worst = worst.max((fx[i] - ut2 / r * dx / r).hypot(fy[i] - ut2 / r * dy / r) / peak);
         }
-        // The backward difference of the translating field errs by O((U Δt / r_c)²).
-        assert!(worst < 2e-3, "source differs from u_θ²/r by {worst:.3e} of the peak");
+        assert!(worst < 1e-9, "source differs from u_θ²/r by {worst:.3e} of the peak");
     }
 
-    /// The backward difference is second order in Δt; Euler on the first step is first.
+    /// The chain-rule ∂û/∂t equals the time derivative of û as the particles move and
+    /// exchange strength (central difference of the moved cloud).
     #[test]
-    fn ddt_is_second_order_with_three_levels() {
-        let (gamma, sigma) = (0.5, 0.07);
-        let xs = vec![0.05, 0.11, -0.08];
-        let ys = vec![0.02, -0.04, 0.09];
-        let exact = |t: f64| {
-            // û at the points for a vortex at (t, 0): ∂û/∂t = −∂û/∂x_point by finite difference.
-            let e = 1e-6;
-            let p0 = vortex_at(t - e, 0.0, gamma, sigma);
-            let p1 = vortex_at(t + e, 0.0, gamma, sigma);
-            let o = EvalOptions { tol: 1e-14, gradient: false, method: Method::Direct };
-            let a = induce(&p0, &xs, &ys, &o).unwrap().induced;
-            let b = induce(&p1, &xs, &ys, &o).unwrap().induced;
-            (0..xs.len()).map(|i| (b.u[i] - a.u[i]) / (2.0 * e)).collect::<Vec<f64>>()
-        };
-        let error = |dt: f64, levels: usize| {
-            let mut set = PointSet::new(xs.clone(), ys.clone(), Wants::VELOCITY).unwrap();
-            for k in 0..levels {
-                // Uneven steps: 0.8 Δt then Δt.
-                let t = [0.0, 0.8 * dt, 1.8 * dt][3 - levels + k];
-                set.update(&vortex_at(t, 0.0, gamma, sigma), 1e-14, Method::Direct, t).unwrap();
+    fn chain_rule_ddt_is_the_time_derivative_of_the_moving_cloud() {
+        let p = Particles::from_columns(
+            vec![0.0, 0.03, -0.02, 0.05],
+            vec![0.0, 0.01, 0.04, -0.03],
+            vec![0.3, -0.1, 0.2, 0.05],
+            vec![0.02, 0.025, 0.02, 0.03],
+        )
+        .unwrap();
+        let (u, v, dg) = ([1.0, 0.7, -0.4, 0.2], [0.1, -0.5, 0.3, 0.9], [0.01, -0.02, 0.005, 0.03]);
+        let xs = vec![0.01, 0.2, -0.05, 0.04, 0.5];
+        let ys = vec![0.02, -0.1, 0.0, -0.02, 0.3];
+        let mut set = PointSet::new(xs.clone(), ys.clone(), Wants::SOURCE).unwrap();
+        set.update(&p, Some(ParticleRates { u: &u, v: &v, dgamma: &dg }), 1e-14, Method::Direct, 0.0).unwrap();
+        let (dudt, dvdt) = set.ddt();
+        let moved = |e: f64| {
+            let mut q = p.clone();
+            for i in 0..q.len() {
+                q.x[i] += e * u[i];
+                q.y[i] += e * v[i];
+                q.gamma[i] += e * dg[i];
             }
-            let (dudt, _) = set.ddt();
-            let ex = exact(1.8 * dt);
-            (0..xs.len()).map(|i| (dudt[i] - ex[i]).abs()).fold(0.0, f64::max)
+            induce(&q, &xs, &ys, &EvalOptions { tol: 1e-14, gradient: false, method: Method::Direct }).unwrap().induced
         };
-        let order2 = (error(2e-3, 3) / error(1e-3, 3)).log2();
-        let order1 = (error(2e-3, 2) / error(1e-3, 2)).log2();
-        assert!((order2 - 2.0).abs() < 0.15, "backward order {order2}");
-        assert!((order1 - 1.0).abs() < 0.15, "Euler order {order1}");
+        let e = 1e-5;
+        let (a, b) = (moved(e), moved(-e));
+        for k in 0..xs.len() {
+            let (fu, fv) = ((a.u[k] - b.u[k]) / (2.0 * e), (a.v[k] - b.v[k]) / (2.0 * e));
+            let scale = fu.abs().max(fv.abs()).max(1.0);
+            assert!((dudt[k] - fu).abs() < 1e-6 * scale && (dvdt[k] - fv).abs() < 1e-6 * scale,
+                "point {k}: chain rule ({}, {}) vs difference ({fu}, {fv})", dudt[k], dvdt[k]);
+        }
+    }
+
+    #[test]
+    fn the_source_needs_the_rates() {
+        let mut set = PointSet::new(vec![0.1], vec![0.0], Wants::SOURCE).unwrap();
+        set.update(&vortex_at(0.0, 0.0, 0.5, 0.05), None, 1e-10, Method::Direct, 0.0).unwrap();
+        let e = set.momentum_source(0.0, &[0.0], &[0.0], &mut [0.0], &mut [0.0]).unwrap_err().to_string();
+        assert!(e.contains("rates"), "{e}");
     }
 
     /// The line integral of f = ∇p̂ between two points is p̂(b) − p̂(a): for a steady vortex
-    /// (ũ = 0, no history) f = −(û·∇)û is a gradient, so the integrals around a closed
-    /// triangle sum to zero and a radial segment gives ∫ u_θ²/r dr.
+    /// (ũ = 0, particles at rest) f = −(û·∇)û is a gradient, so the integrals around a
+    /// closed triangle sum to zero and a radial segment gives ∫ u_θ²/r dr.
     #[test]
     fn line_integrals_of_the_cyclostrophic_source_are_pressure_differences() {
         let (gamma, sigma) = (0.5, 0.05);
@@ -434,7 +464,8 @@ mod tests {
         }
         let n = ax.len();
         let mut seg = SegmentSet::new(ax, ay, bx, by).unwrap();
-        seg.update(&p, 1e-13, Method::Direct, 0.0).unwrap();
+        let rest = ParticleRates { u: &[0.0], v: &[0.0], dgamma: &[0.0] };
+        seg.update(&p, Some(rest), 1e-13, Method::Direct, 0.0).unwrap();
         let zero = vec![0.0; n];
         let mut out = vec![0.0; n];
         seg.line_integrals(0.0, [&zero, &zero], [&zero, &zero], &mut out).unwrap();

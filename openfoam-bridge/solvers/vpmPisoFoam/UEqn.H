@@ -1,14 +1,16 @@
 // Solve the Momentum equation
 
-MRF.correctBoundaryVelocity(U);
+// Split velocity: Ut is Utilde (convected by the total flux phi) or U itself
+
+MRF.correctBoundaryVelocity(Ut);
 
 fvVectorMatrix UEqn
 (
-    fvm::ddt(U) + fvm::div(phi, U)
-  + MRF.DDt(U)
-  + turbulence->divDevReff(U)
+    fvm::ddt(Ut) + fvm::div(phi, Ut)
+  + MRF.DDt(Ut)
+  + turbulence->divDevReff(Ut)
  ==
-    fvOptions(U)
+    fvOptions(Ut)
 );
 
 UEqn.relax();
@@ -17,7 +19,19 @@ fvOptions.constrain(UEqn);
 
 if (piso.momentumPredictor())
 {
-    solve(UEqn == -fvc::grad(p));
+    if (vpm.active())
+    {
+        // The particle source as a face force beside snGrad(p), as buoyancy
+        solve
+        (
+            UEqn
+         == fvc::reconstruct(vpm.faceForce() - fvc::snGrad(p)*mesh.magSf())
+        );
+    }
+    else
+    {
+        solve(UEqn == -fvc::grad(p));
+    }
 
-    fvOptions.correct(U);
+    fvOptions.correct(Ut);
 }

@@ -44,3 +44,13 @@ autoPtr<incompressible::turbulenceModel> turbulence
 
 #include "createMRF.H"
 #include "createFvOptions.H"
+
+// Split velocity: u = Utilde + Uhat, Uhat from the vortex particles of
+// constant/vpmProperties.toml. Without that file (or without particles) it is
+// inactive: the stock solver.
+splitVelocity vpm(U, p, phi, gMax(laminarTransport.nu()().primitiveField()));
+if (vpm.active())
+{
+    // phi is the total flux: continuity holds for it, and it convects Utilde
+    phi = vpm.phiTilde() + vpm.phiHat();
+}

@@ -1,27 +1,39 @@
 volScalarField rAU(1.0/UEqn.A());
-volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
+volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), Ut, p));
 surfaceScalarField phiHbyA
 (
     "phiHbyA",
     fvc::flux(HbyA)
-  + MRF.zeroFilter(fvc::interpolate(rAU)*fvc::ddtCorr(U, phi))
+  + MRF.zeroFilter(fvc::interpolate(rAU)*fvc::ddtCorr(Ut, phiT))
 );
+
+// Split velocity: the particle source's face force joins phiHbyA beside snGrad(p);
+// on slip and symmetry patches phiTilde = -phiHat (no total flux through them)
+tmp<surfaceScalarField> phiForce;
+if (vpm.active())
+{
+    phiForce = vpm.phiForce(rAU);
+    phiHbyA += phiForce();
+    vpm.constrainFlux(phiHbyA);
+}
 
 MRF.makeRelative(phiHbyA);
 
-adjustPhi(phiHbyA, U, p);
+adjustPhi(phiHbyA, Ut, p);
 
 // Update the pressure BCs to ensure flux consistency
-constrainPressure(p, U, phiHbyA, rAU, MRF);
+constrainPressure(p, Ut, phiHbyA, rAU, MRF);
 
 // Non-orthogonal pressure corrector loop
 while (piso.correctNonOrthogonal())
 {
     // Pressure corrector
 
+    // Split velocity: continuity of the total flux, div(phiTilde + phiHat) = 0
     fvScalarMatrix pEqn
     (
-        fvm::laplacian(rAU, p) == fvc::div(phiHbyA)
+        fvm::laplacian(rAU, p)
+     == fvc::div(vpm.totalFlux(phiHbyA))
     );
 
     pEqn.setReference(pRefCell, pRefValue);
@@ -30,12 +42,31 @@ while (piso.correctNonOrthogonal())
 
     if (piso.finalNonOrthogonalIter())
     {
-        phi = phiHbyA - pEqn.flux();
+        phiT = phiHbyA - pEqn.flux();
+
+        if (vpm.active())
+        {
+            phi = phiT + vpm.phiHat();
+            Ut = HbyA
+              + rAU*fvc::reconstruct
+                (
+                    (phiForce() - pEqn.flux())/fvc::interpolate(rAU)
+                );
+        }
     }
 }
 
 #include "continuityErrs.H"
 
-U = HbyA - rAU*fvc::grad(p);
-U.correctBoundaryConditions();
-fvOptions.correct(U);
+if (vpm.active())
+{
+    Ut.correctBoundaryConditions();
+    fvOptions.correct(Ut);
+    vpm.correctU();
+}
+else
+{
+    U = HbyA - rAU*fvc::grad(p);
+    U.correctBoundaryConditions();
+    fvOptions.correct(U);
+}

@@ -31,7 +31,11 @@ Group
 
 Description
     Transient solver for incompressible, turbulent flow, using the PISO
-    algorithm.
+    algorithm, with the split-velocity coupling to vortex particles
+    (Huntley, Jones & Gaitonde, J. Aircraft 2019): a copy of stock pisoFoam
+    v1912 where the finite-volume equations solve for Utilde = U - Uhat, Uhat
+    being induced by particles configured in constant/vpmProperties.toml.
+    Without that file it is stock pisoFoam. See splitVelocity.H.
 
     \heading Solver details
     The solver uses the PISO algorithm to solve the continuity equation:
@@ -72,6 +76,7 @@ Description
 #include "turbulentTransportModel.H"
 #include "pisoControl.H"
 #include "fvOptions.H"
+#include "splitVelocity.H"
 
 // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
@@ -80,7 +85,7 @@ int main(int argc, char *argv[])
     argList::addNote
     (
         "Transient solver for incompressible, turbulent flow,"
-        " using the PISO algorithm."
+        " using the PISO algorithm, with split-velocity vortex particles."
     );
 
     #include "postProcess.H"
@@ -95,6 +100,11 @@ int main(int argc, char *argv[])
 
     turbulence->validate();
 
+    // Split velocity: the finite-volume equations solve for Ut with flux phiT, which
+    // are Utilde and phiTilde when coupled, U and phi themselves otherwise
+    volVectorField& Ut = vpm.active() ? vpm.Utilde() : U;
+    surfaceScalarField& phiT = vpm.active() ? vpm.phiTilde() : phi;
+
     // * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * * //
 
     Info<< "\nStarting time loop\n" << endl;
@@ -104,6 +114,9 @@ int main(int argc, char *argv[])
         Info<< "Time = " << runTime.timeName() << nl << endl;
 
         #include "CourantNo.H"
+
+        // Split velocity: advance the particles, then Uhat, phiHat and the source
+        vpm.correct();
 
         // Pressure-velocity PISO corrector
         {
@@ -119,7 +132,10 @@ int main(int argc, char *argv[])
         laminarTransport.correct();
         turbulence->correct();
 
+        vpm.report();
+
         runTime.write();
+        vpm.write();
 
         runTime.printExecutionTime(Info);
     }

@@ -1,0 +1,636 @@
+/*---------------------------------------------------------------------------*\
+    The split-velocity method for incompressible solvers; see splitVelocity.H.
+\*---------------------------------------------------------------------------*/
+
+#include "splitVelocity.H"
+#include "basicSymmetryFvPatchField.H"
+#include "zeroGradientFvPatchField.H"
+#include "OFstream.H"
+
+#include <vector>
+
+// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
+
+namespace
+{
+
+//- What the particle sampler needs: u~ and its gradient at cell centres, for a linear
+//  reconstruction inside the cell holding each point, and the mid-plane z of the 2D mesh
+struct meshSampler
+{
+    const Foam::fvMesh& mesh;
+    const Foam::meshSearch& search;
+    const Foam::volVectorField& Utilde;
+    const Foam::volTensorField gradUtilde;
+    Foam::scalar z;
+};
+
+//- vpm_sampler: u~ at the points, inside = 0 where no cell holds the point
+extern "C" int sampleUtilde
+(
+    void* ctx,
+    size_t n,
+    const double* x,
+    const double* y,
+    double* u,
+    double* v,
+    unsigned char* inside
+)
+{
+    const meshSampler& s = *static_cast<const meshSampler*>(ctx);
+    for (size_t k = 0; k < n; ++k)
+    {
+        const Foam::point pt(x[k], y[k], s.z);
+        // The nearest cell centre (octree) nearly always names the holding cell
+        Foam::label celli = s.search.findNearestCell(pt, -1, true);
+        if
+        (
+            celli < 0
+         || !s.mesh.pointInCell(pt, celli, Foam::polyMesh::FACE_PLANES)
+        )
+        {
+            celli = s.search.findCell(pt, -1, true);
+        }
+        if (celli < 0)
+        {
+            u[k] = v[k] = 0;
+            inside[k] = 0;
+            continue;
+        }
+        const Foam::vector Ut =
+            s.Utilde[celli]
+          + ((pt - s.mesh.C()[celli]) & s.gradUtilde[celli]);
+        u[k] = Ut.x();
+        v[k] = Ut.y();
+        inside[k] = 1;
+    }
+    return 0;
+}
+
+} // End anonymous namespace
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::splitVelocity::check(int status, const char* what) const
+{
+    if (status != VPM_OK)
+    {
+        FatalErrorInFunction
+            << "vortex particle library, " << what << ": " << vpm_last_error()
+            << nl << "    (time " << mesh_.time().timeName() << ")"
+            << exit(FatalError);
+    }
+}
+
+
+void Foam::splitVelocity::xy
+(
+    const UList<point>& pts,
+    std::vector<double>& x,
+    std::vector<double>& y
+)
+{
+    x.resize(pts.size());
+    y.resize(pts.size());
+    forAll(pts, i)
+    {
+        x[i] = pts[i].x();
+        y[i] = pts[i].y();
+    }
+}
+
+
+Foam::wordList Foam::splitVelocity::UtildePatchTypes()
+{
+    const volVectorField::Boundary& Ub = U_.boundaryField();
+    wordList types(Ub.size());
+    forAll(Ub, patchi)
+    {
+        const fvPatchVectorField& pf = Ub[patchi];
+        if (pf.fixesValue())
+        {
+            types[patchi] = "fixedValue";
+            fixedValuePatches_.append(patchi);
+        }
+        else if (isA<zeroGradientFvPatchVectorField>(pf))
+        {
+            types[patchi] = zeroGradientFvPatchVectorField::typeName;
+        }
+        else if (isA<basicSymmetryFvPatchField<vector>>(pf))
+        {
+            types[patchi] = pf.type();
+            slipPatches_.append(patchi);
+        }
+        else if (polyPatch::constraintType(pf.patch().patch().type()))
+        {
+            types[patchi] = pf.type();
+        }
+        else
+        {
+            FatalErrorInFunction
+                << "patch " << pf.patch().name() << ": velocity condition '"
+                << pf.type() << "' is not supported by the split-velocity method."
+                << nl << "    Supported: conditions that fix the value, zeroGradient,"
+                << " slip/symmetry/symmetryPlane, and constraint patches."
+                << exit(FatalError);
+        }
+    }
+    return types;
+}
+
+
+void Foam::splitVelocity::createSets()
+{
+    std::vector<double> x, y;
+
+    xy(mesh_.C().primitiveField(), x, y);
+    check
+    (
+        vpm_point_set_create(vpm_, x.size(), x.data(), y.data(), 0, &cellSet_),
+        "cell centres"
+    );
+
+    // Face centres: internal, then each patch in order
+    pointField Cf(mesh_.Cf().primitiveField());
+    forAll(mesh_.boundary(), patchi)
+    {
+        Cf.append(mesh_.Cf().boundaryField()[patchi]);
+    }
+    xy(Cf, x, y);
+    check
+    (
+        vpm_point_set_create(vpm_, x.size(), x.data(), y.data(), 0, &faceSet_),
+        "face centres"
+    );
+
+    // Segments owner -> neighbour of internal faces, and owner -> face centre on
+    // fixed-pressure patches (elsewhere the velocity condition fixes the flux)
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    const volVectorField& C = mesh_.C();
+    DynamicList<point> a, b;
+    DynamicList<label> segPatch, segFace;
+    forAll(nei, facei)
+    {
+        a.append(C[own[facei]]);
+        b.append(C[nei[facei]]);
+        segPatch.append(-1);
+        segFace.append(facei);
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (fp.coupled())
+        {
+            FatalErrorInFunction
+                << "patch " << fp.name() << ": coupled patches (cyclic, processor)"
+                << " are not supported by the split-velocity method yet"
+                << exit(FatalError);
+        }
+        if (!p_.boundaryField()[patchi].fixesValue())
+        {
+            continue;
+        }
+        const labelUList& fc = fp.faceCells();
+        forAll(fc, i)
+        {
+            a.append(C[fc[i]]);
+            b.append(fp.Cf()[i]);
+            segPatch.append(patchi);
+            segFace.append(i);
+        }
+    }
+    segmentPatch_.transfer(segPatch);
+    segmentFace_.transfer(segFace);
+    std::vector<double> bx, by;
+    xy(a, x, y);
+    xy(b, bx, by);
+    check
+    (
+        vpm_segment_set_create
+        (
+            vpm_, x.size(), x.data(), y.data(), bx.data(), by.data(), &segmentSet_
+        ),
+        "face segments"
+    );
+}
+
+
+void Foam::splitVelocity::evaluate(scalar t, bool withSource)
+{
+    volVectorField& Uhat = *UhatPtr_;
+    surfaceScalarField& phiHat = *phiHatPtr_;
+    surfaceScalarField& faceForce = *faceForcePtr_;
+    const volVectorField& Ut = *UtildePtr_;
+
+    // u^ at cell centres
+    check(vpm_point_set_update(vpm_, cellSet_, t), "cell centres");
+    std::vector<double> u(mesh_.nCells()), v(mesh_.nCells());
+    check(vpm_point_set_velocity(vpm_, cellSet_, u.size(), u.data(), v.data()), "cell u^");
+    forAll(Uhat, celli)
+    {
+        Uhat[celli] = vector(u[celli], v[celli], 0);
+    }
+
+    // u^ at face centres: phi^ and the boundary values of u^
+    check(vpm_point_set_update(vpm_, faceSet_, t), "face centres");
+    label nFaces = mesh_.nInternalFaces();
+    forAll(mesh_.boundary(), patchi)
+    {
+        // Empty patches have no face values
+        nFaces += mesh_.Cf().boundaryField()[patchi].size();
+    }
+    u.resize(nFaces);
+    v.resize(nFaces);
+    check(vpm_point_set_velocity(vpm_, faceSet_, u.size(), u.data(), v.data()), "face u^");
+    const surfaceVectorField& Sf = mesh_.Sf();
+    forAll(phiHat, facei)
+    {
+        phiHat[facei] = u[facei]*Sf[facei].x() + v[facei]*Sf[facei].y();
+    }
+    label k = mesh_.nInternalFaces();
+    forAll(mesh_.boundary(), patchi)
+    {
+        fvsPatchScalarField& phip = phiHat.boundaryFieldRef()[patchi];
+        fvPatchVectorField& Up = Uhat.boundaryFieldRef()[patchi];
+        const vectorField& Sp = Sf.boundaryField()[patchi];
+        vectorField values(Sp.size());
+        forAll(Sp, i)
+        {
+            values[i] = vector(u[k], v[k], 0);
+            ++k;
+        }
+        phip = values & Sp;
+        Up == values;
+    }
+
+    if (!withSource)
+    {
+        return;
+    }
+
+    // The source integrated along every face segment, with u~ from t^n at the ends
+    check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
+    const label nSeg = segmentFace_.size();
+    std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    for (label s = 0; s < nSeg; ++s)
+    {
+        const label patchi = segmentPatch_[s];
+        const label facei = segmentFace_[s];
+        vector Ua, Ub;
+        if (patchi < 0)
+        {
+            Ua = Ut[own[facei]];
+            Ub = Ut[nei[facei]];
+        }
+        else
+        {
+            Ua = Ut[mesh_.boundary()[patchi].faceCells()[facei]];
+            Ub = Ut.boundaryField()[patchi][facei];
+        }
+        ua[s] = Ua.x();
+        va[s] = Ua.y();
+        ub[s] = Ub.x();
+        vb[s] = Ub.y();
+    }
+    check
+    (
+        vpm_segment_set_sources
+        (
+            vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
+            lineIntegral.data()
+        ),
+        "face sources"
+    );
+
+    // Face force = (integral of f along the segment) x deltaCoeff x |S_f|: what
+    // snGrad(p)|S_f| is for p, with the coefficients the pressure Laplacian uses
+    faceForce = dimensionedScalar(faceForce.dimensions(), Zero);
+    const surfaceScalarField& magSf = mesh_.magSf();
+    const surfaceScalarField& nonOrthDeltaCoeffs = mesh_.nonOrthDeltaCoeffs();
+    for (label s = 0; s < nSeg; ++s)
+    {
+        const label patchi = segmentPatch_[s];
+        const label facei = segmentFace_[s];
+        if (patchi < 0)
+        {
+            faceForce[facei] =
+                lineIntegral[s]*nonOrthDeltaCoeffs[facei]*magSf[facei];
+        }
+        else
+        {
+            const fvPatch& fp = mesh_.boundary()[patchi];
+            faceForce.boundaryFieldRef()[patchi][facei] =
+                lineIntegral[s]*fp.deltaCoeffs()[facei]*fp.magSf()[facei];
+        }
+    }
+}
+
+
+void Foam::splitVelocity::constrainUtilde()
+{
+    volVectorField& Ut = *UtildePtr_;
+    for (const label patchi : fixedValuePatches_)
+    {
+        Ut.boundaryFieldRef()[patchi] ==
+            U_.boundaryField()[patchi] - UhatPtr_().boundaryField()[patchi];
+    }
+}
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::splitVelocity::splitVelocity
+(
+    volVectorField& U,
+    const volScalarField& p,
+    const surfaceScalarField& phi,
+    scalar nu
+)
+:
+    mesh_(U.mesh()),
+    U_(U),
+    p_(p),
+    nu_(nu),
+    vpm_(nullptr),
+    cellSet_(0),
+    faceSet_(0),
+    segmentSet_(0),
+    stepLibraryTime_(0),
+    totalLibraryTime_(0)
+{
+    const fileName config(mesh_.time().constant()/"vpmProperties.toml");
+    if (!isFile(config))
+    {
+        Info<< "splitVelocity: no " << config.name()
+            << ", no particles: the stock solver" << nl << endl;
+        return;
+    }
+
+    const Time& runTime = mesh_.time();
+    clockTime clock;
+    VpmSolver* vpm = nullptr;
+    check
+    (
+        vpm_create
+        (
+            config.c_str(), nu_, runTime.endTime().value() - runTime.value(), &vpm
+        ),
+        config.c_str()
+    );
+
+    // A restart reads the particles written with the start time
+    const fileName restart(runTime.timePath()/"uniform"/"vpmParticles.csv");
+    if (isFile(restart))
+    {
+        vpm_ = vpm;
+        check(vpm_read_particles(vpm_, restart.c_str()), restart.c_str());
+        Info<< "splitVelocity: particles read from " << restart << endl;
+    }
+    size_t n = 0;
+    check(vpm_particle_count(vpm, &n), "particle count");
+    if (n == 0)
+    {
+        Info<< "splitVelocity: " << config.name()
+            << " creates no particles: the stock solver" << nl << endl;
+        vpm_destroy(vpm);
+        vpm_ = nullptr;
+        return;
+    }
+    vpm_ = vpm;
+    if (Pstream::parRun())
+    {
+        FatalErrorInFunction
+            << "the split-velocity method runs serially for now"
+            << " (the particle velocity sampler is not parallel)"
+            << exit(FatalError);
+    }
+
+    char line[512];
+    check(vpm_describe(vpm_, line, sizeof(line)), "describe");
+    Info<< "splitVelocity: " << line << nl
+        << "    U is the total velocity u = Utilde + Uhat;"
+        << " the finite-volume equations solve for Utilde" << endl;
+
+    UtildePtr_.reset
+    (
+        new volVectorField
+        (
+            IOobject
+            (
+                "Utilde",
+                runTime.timeName(),
+                mesh_,
+                IOobject::NO_READ,
+                IOobject::NO_WRITE
+            ),
+            mesh_,
+            dimensionedVector(U.dimensions(), Zero),
+            UtildePatchTypes()
+        )
+    );
+    UhatPtr_.reset
+    (
+        new volVectorField
+        (
+            IOobject("Uhat", runTime.timeName(), mesh_),
+            mesh_,
+            dimensionedVector(U.dimensions(), Zero),
+            calculatedFvPatchVectorField::typeName
+        )
+    );
+    phiHatPtr_.reset
+    (
+        new surfaceScalarField
+        (
+            IOobject("phiHat", runTime.timeName(), mesh_),
+            mesh_,
+            dimensionedScalar(phi.dimensions(), Zero)
+        )
+    );
+    faceForcePtr_.reset
+    (
+        new surfaceScalarField
+        (
+            IOobject("faceForce", runTime.timeName(), mesh_),
+            mesh_,
+            dimensionedScalar(phi.dimensions()/dimTime, Zero)
+        )
+    );
+
+    search_.reset(new meshSearch(mesh_, polyMesh::FACE_PLANES));
+
+    // Fluxes and face forces change sign with the face orientation
+    phiHatPtr_->setOriented();
+    faceForcePtr_->setOriented();
+
+    createSets();
+
+    // u~ = u - u^ at the start (the source is first needed after the first advance)
+    evaluate(runTime.value(), false);
+    volVectorField& Ut = *UtildePtr_;
+    Ut.primitiveFieldRef() = U.primitiveField() - UhatPtr_().primitiveField();
+    constrainUtilde();
+    Ut.correctBoundaryConditions();
+
+    phiTildePtr_.reset
+    (
+        new surfaceScalarField
+        (
+            IOobject("phiTilde", runTime.timeName(), mesh_),
+            fvc::flux(Ut)
+        )
+    );
+    constrainFlux(*phiTildePtr_);
+
+    stepLibraryTime_ = clock.elapsedTime();
+    totalLibraryTime_ = stepLibraryTime_;
+}
+
+
+Foam::splitVelocity::~splitVelocity()
+{
+    vpm_destroy(vpm_);
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::splitVelocity::correct()
+{
+    if (!active())
+    {
+        return;
+    }
+    clockTime clock;
+    const Time& runTime = mesh_.time();
+    const scalar dt = runTime.deltaTValue();
+    const scalar t0 = runTime.value() - dt;
+
+    // Particles move with u^_p + u~^n (Eq. 7)
+    {
+        meshSampler sampler
+        {
+            mesh_,
+            search_(),
+            *UtildePtr_,
+            fvc::grad(*UtildePtr_),
+            average(mesh_.C().primitiveField()).z()
+        };
+        check(vpm_advance(vpm_, t0, dt, sampleUtilde, &sampler), "advance");
+    }
+
+    // u^, phi^ and the source at t^(n+1), with u~ of t^n in the source
+    evaluate(runTime.value(), true);
+
+    // The total velocity's boundary values at t^(n+1)
+    U_.correctBoundaryConditions();
+    constrainUtilde();
+
+    stepLibraryTime_ = clock.elapsedTime();
+    totalLibraryTime_ += stepLibraryTime_;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField>
+Foam::splitVelocity::phiForce(const volScalarField& rAU) const
+{
+    return fvc::interpolate(rAU)*faceForce();
+}
+
+
+Foam::tmp<Foam::surfaceScalarField>
+Foam::splitVelocity::totalFlux(const surfaceScalarField& phiTilde) const
+{
+    if (!active())
+    {
+        return tmp<surfaceScalarField>(phiTilde);
+    }
+    return phiTilde + phiHat();
+}
+
+
+void Foam::splitVelocity::constrainFlux(surfaceScalarField& phiHbyA) const
+{
+    for (const label patchi : slipPatches_)
+    {
+        phiHbyA.boundaryFieldRef()[patchi] = -phiHat().boundaryField()[patchi];
+    }
+}
+
+
+void Foam::splitVelocity::correctU()
+{
+    U_ = *UtildePtr_ + *UhatPtr_;
+    U_.correctBoundaryConditions();
+}
+
+
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::vorticity() const
+{
+    tmp<volVectorField> tw(new volVectorField("vorticity", fvc::curl(*UtildePtr_)));
+    std::vector<double> x, y;
+    xy(mesh_.C().primitiveField(), x, y);
+    std::vector<double> u(x.size()), v(x.size()), omega(x.size());
+    check
+    (
+        vpm_induce
+        (
+            vpm_, x.size(), x.data(), y.data(), u.data(), v.data(),
+            nullptr, omega.data(), nullptr, nullptr
+        ),
+        "cell vorticity"
+    );
+    volVectorField& w = tw.ref();
+    forAll(w, celli)
+    {
+        w[celli].z() += omega[celli];
+    }
+    return tw;
+}
+
+
+void Foam::splitVelocity::write() const
+{
+    if (!active() || !mesh_.time().writeTime())
+    {
+        return;
+    }
+    UtildePtr_().write();
+    UhatPtr_().write();
+    tmp<volVectorField> w(vorticity());
+    w().write();
+    volVectorField wHat("vorticityHat", w() - fvc::curl(*UtildePtr_));
+    wHat.write();
+
+    const fileName dir(mesh_.time().timePath()/"uniform");
+    mkDir(dir);
+    check
+    (
+        vpm_write_particles(vpm_, (dir/"vpmParticles.csv").c_str()),
+        "write particles"
+    );
+}
+
+
+void Foam::splitVelocity::report() const
+{
+    if (!active())
+    {
+        return;
+    }
+    size_t n = 0, removed = 0;
+    check(vpm_particle_count(vpm_, &n), "particle count");
+    check(vpm_removed_count(vpm_, &removed), "removed count");
+    Info<< "splitVelocity: particles = " << label(n)
+        << " (removed " << label(removed) << ")"
+        << ", max|Uhat| = " << gMax(mag(UhatPtr_().primitiveField()))
+        << ", library time = " << stepLibraryTime_ << " s"
+        << " (total " << totalLibraryTime_ << " s)" << endl;
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,201 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::splitVelocity
+
+Description
+    The split-velocity method (Huntley, Jones & Gaitonde, J. Aircraft 2019, Eqs. 10-15,
+    20-25) for incompressible solvers: u = u~ + u^, with u^ induced by vortex particles
+    (rust-vpm through openfoam-bridge/include/vpm_bridge.h) and u~ solved by the finite
+    volume code.
+
+    - u~ is transported by the total flux phi = phi~ + phi^, phi^ = u^_f . S_f at face
+      centres, the "grid flux" of a grid moving with -u^ (the DLR-TAU form); continuity
+      holds for the total flux.
+    - The momentum source f = -s_m(u^) + nu Lap(u^) (Eq. 14) is integrated along the line
+      between the two cell centres of every face and enters as a face force beside
+      snGrad(p), as buoyancy does in buoyantBoussinesqPimpleFoam: most of s_m is the
+      cyclostrophic balance (u^.grad)u^ = -grad p^, which the mesh pressure then cancels
+      exactly. grad u^ and Lap u^ come from the particles (Eq. 25), never from the mesh.
+    - Time levels: the particles are advanced first, with u~ of t^n sampled at each
+      particle; u^, phi^ and the source are then evaluated at t^(n+1), with u~ from t^n in
+      (u~ + u^).grad u^, and du^/dt by the chain rule from the particles' velocities and
+      strength rates (Eqs. 20-22).
+    - Boundary conditions constrain the total velocity: fixed values give u~_b = u_b - u^_b,
+      slip and symmetry planes get the flux phi~_b = -phi^_b so the total normal velocity
+      vanishes, zero-gradient stays zero-gradient in u~. The face force is zero on faces
+      whose flux the velocity condition fixes (all but fixed-pressure patches).
+
+    Without constant/vpmProperties.toml the object is inactive and the solver is the
+    stock one.
+
+SourceFiles
+    splitVelocity.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef splitVelocity_H
+#define splitVelocity_H
+
+#include "fvCFD.H"
+#include "clockTime.H"
+#include "meshSearch.H"
+#include "vpm_bridge.h"
+
+namespace Foam
+{
+
+class splitVelocity
+{
+    // Private data
+
+        const fvMesh& mesh_;
+
+        //- The physical velocity u (read from and written to "U")
+        volVectorField& U_;
+
+        //- Pressure, to know which patches fix it
+        const volScalarField& p_;
+
+        //- Laminar kinematic viscosity [m2/s]
+        scalar nu_;
+
+        //- The particle solver, null when inactive
+        VpmSolver* vpm_;
+
+        //- u~ [m/s]: what the finite volume equations solve for
+        autoPtr<volVectorField> UtildePtr_;
+
+        //- phi~ [m3/s]
+        autoPtr<surfaceScalarField> phiTildePtr_;
+
+        //- u^ at cell centres and boundary faces [m/s]
+        autoPtr<volVectorField> UhatPtr_;
+
+        //- phi^ = u^_f . S_f [m3/s]
+        autoPtr<surfaceScalarField> phiHatPtr_;
+
+        //- Face force of the source, f . d |S_f| / (n . d) [m3/s2], the analogue of
+        //  snGrad(p) |S_f|
+        autoPtr<surfaceScalarField> faceForcePtr_;
+
+        //- Cell search for the particle sampler
+        autoPtr<meshSearch> search_;
+
+        //- Library point and segment sets
+        size_t cellSet_;
+        size_t faceSet_;
+        size_t segmentSet_;
+
+        //- Faces of the segment set: internal faces, then (patch, face) of fixed-p patches
+        labelList segmentPatch_;
+        labelList segmentFace_;
+
+        //- Patches whose velocity condition is a slip or symmetry one
+        labelList slipPatches_;
+
+        //- Patches whose velocity condition fixes the value
+        labelList fixedValuePatches_;
+
+        //- Wall time spent in the library this step and in total [s]
+        scalar stepLibraryTime_;
+        scalar totalLibraryTime_;
+
+
+    // Private Member Functions
+
+        //- Abort with the library's message if status is not VPM_OK
+        void check(int status, const char* what) const;
+
+        //- Patch field types of u~ from those of u (FatalError for unsupported ones)
+        wordList UtildePatchTypes();
+
+        //- Register the library's point and segment sets
+        void createSets();
+
+        //- Evaluate u^, phi^ and (withSource) the face force at time t, with u~ from
+        //  the previous level
+        void evaluate(scalar t, bool withSource);
+
+        //- u~_b = u_b - u^_b on fixed-value patches
+        void constrainUtilde();
+
+        //- x, y of a list of points
+        static void xy(const UList<point>& pts, std::vector<double>& x, std::vector<double>& y);
+
+
+public:
+
+    // Constructors
+
+        //- Read constant/vpmProperties.toml if present; inactive otherwise
+        splitVelocity(volVectorField& U, const volScalarField& p, const surfaceScalarField& phi, scalar nu);
+
+        ~splitVelocity();
+
+        splitVelocity(const splitVelocity&) = delete;
+        void operator=(const splitVelocity&) = delete;
+
+
+    // Member Functions
+
+        //- Is the coupling on?
+        bool active() const
+        {
+            return vpm_ != nullptr;
+        }
+
+        volVectorField& Utilde()
+        {
+            return *UtildePtr_;
+        }
+
+        surfaceScalarField& phiTilde()
+        {
+            return *phiTildePtr_;
+        }
+
+        const volVectorField& Uhat() const
+        {
+            return *UhatPtr_;
+        }
+
+        const surfaceScalarField& phiHat() const
+        {
+            return *phiHatPtr_;
+        }
+
+        //- Start of a time step: advance the particles from t^n to t^(n+1) with u~^n,
+        //  then u^, phi^, the face force and the u~ boundary values at t^(n+1)
+        void correct();
+
+        //- The face force times rAUf, the term that joins phiHbyA
+        tmp<surfaceScalarField> phiForce(const volScalarField& rAU) const;
+
+        //- The face force, the analogue of snGrad(p)*magSf [m3/s2]
+        const surfaceScalarField& faceForce() const
+        {
+            return *faceForcePtr_;
+        }
+
+        //- phiTilde + phiHat (phiTilde itself when inactive)
+        tmp<surfaceScalarField> totalFlux(const surfaceScalarField& phiTilde) const;
+
+        //- Set phi~ on slip and symmetry patches to -phi^ (zero total normal flux)
+        void constrainFlux(surfaceScalarField& phiHbyA) const;
+
+        //- u = u~ + u^ (U's fixed-value patches keep u_b)
+        void correctU();
+
+        //- Total vorticity: curl of u~ plus omega^ of the particles at cell centres
+        tmp<volVectorField> vorticity() const;
+
+        //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write times
+        void write() const;
+
+        //- One log line per step: particles, max|u^|, time in the library
+        void report() const;
+};
+
+} // End namespace Foam
+
+#endif
