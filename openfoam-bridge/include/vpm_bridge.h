@@ -42,6 +42,7 @@ int vpm_describe(const VpmSolver* solver, char* buf, size_t len);
 
 int vpm_particle_count(const VpmSolver* solver, size_t* n);
 int vpm_removed_count(const VpmSolver* solver, size_t* n);
+int vpm_remesh_count(const VpmSolver* solver, size_t* n);
 int vpm_get_particles(const VpmSolver* solver, size_t n,
                       double* x, double* y, double* gamma, double* sigma);
 int vpm_add_particles(VpmSolver* solver, size_t n, const double* x, const double* y,
@@ -52,7 +53,8 @@ int vpm_read_particles(VpmSolver* solver, const char* path);
 
 /* RK4 (Eq. 7) with PSE (Eq. 8) from t to t + dt, particles moving with u^_p plus u~ from
  * the sampler (the free stream of the config where a stage point is outside the mesh);
- * then particles the sampler finds outside are removed. On error nothing changes. */
+ * M4' remeshing when due; then particles the sampler finds outside are removed, and the
+ * particle rates (for du^/dt) are taken at the new state. On error nothing changes. */
 int vpm_advance(VpmSolver* solver, double t, double dt, vpm_sampler sampler, void* ctx);
 
 /* u^ (Eq. 9) at m points; where not NULL: grad[4k..4k+3] = du/dx, du/dy, dv/dx, dv/dy

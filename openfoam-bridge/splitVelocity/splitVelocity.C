@@ -23,6 +23,8 @@ struct meshSampler
     const Foam::volVectorField& Utilde;
     const Foam::volTensorField gradUtilde;
     Foam::scalar z;
+    //- Time spent sampling [s]
+    mutable double seconds;
 };
 
 //- vpm_sampler: u~ at the points, inside = 0 where no cell holds the point
@@ -38,19 +40,19 @@ extern "C" int sampleUtilde
 )
 {
     const meshSampler& s = *static_cast<const meshSampler*>(ctx);
+    Foam::clockTime clock;
+    Foam::label seed = -1;
     for (size_t k = 0; k < n; ++k)
     {
         const Foam::point pt(x[k], y[k], s.z);
-        // The nearest cell centre (octree) nearly always names the holding cell
-        Foam::label celli = s.search.findNearestCell(pt, -1, true);
-        if
-        (
-            celli < 0
-         || !s.mesh.pointInCell(pt, celli, Foam::polyMesh::FACE_PLANES)
-        )
+        // Particles come in lattice order, so a walk from the previous particle's cell
+        // is short; the octree answers the first point and points outside the mesh
+        Foam::label celli = seed < 0 ? -1 : s.search.findCell(pt, seed, false);
+        if (celli < 0)
         {
             celli = s.search.findCell(pt, -1, true);
         }
+        seed = celli < 0 ? seed : celli;
         if (celli < 0)
         {
             u[k] = v[k] = 0;
@@ -64,6 +66,7 @@ extern "C" int sampleUtilde
         v[k] = Ut.y();
         inside[k] = 1;
     }
+    s.seconds += clock.elapsedTime();
     return 0;
 }
 
@@ -144,24 +147,19 @@ void Foam::splitVelocity::createSets()
 {
     std::vector<double> x, y;
 
-    xy(mesh_.C().primitiveField(), x, y);
-    check
-    (
-        vpm_point_set_create(vpm_, x.size(), x.data(), y.data(), 0, &cellSet_),
-        "cell centres"
-    );
-
-    // Face centres: internal, then each patch in order
-    pointField Cf(mesh_.Cf().primitiveField());
+    // Cell centres, then face centres: internal, then each patch in order (one set, so
+    // one FMM tree)
+    pointField centres(mesh_.C().primitiveField());
+    centres.append(mesh_.Cf().primitiveField());
     forAll(mesh_.boundary(), patchi)
     {
-        Cf.append(mesh_.Cf().boundaryField()[patchi]);
+        centres.append(mesh_.Cf().boundaryField()[patchi]);
     }
-    xy(Cf, x, y);
+    xy(centres, x, y);
     check
     (
-        vpm_point_set_create(vpm_, x.size(), x.data(), y.data(), 0, &faceSet_),
-        "face centres"
+        vpm_point_set_create(vpm_, x.size(), x.data(), y.data(), 0, &centreSet_),
+        "cell and face centres"
     );
 
     // Segments owner -> neighbour of internal faces, and owner -> face centre on
@@ -224,32 +222,31 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
     surfaceScalarField& faceForce = *faceForcePtr_;
     const volVectorField& Ut = *UtildePtr_;
 
-    // u^ at cell centres
-    check(vpm_point_set_update(vpm_, cellSet_, t), "cell centres");
-    std::vector<double> u(mesh_.nCells()), v(mesh_.nCells());
-    check(vpm_point_set_velocity(vpm_, cellSet_, u.size(), u.data(), v.data()), "cell u^");
+    clockTime clock;
+
+    // u^ at cell centres, then at face centres (phi^ and the boundary values of u^)
+    check(vpm_point_set_update(vpm_, centreSet_, t), "cell and face centres");
+    label nPoints = mesh_.nCells() + mesh_.nInternalFaces();
+    forAll(mesh_.boundary(), patchi)
+    {
+        // Empty patches have no face values
+        nPoints += mesh_.Cf().boundaryField()[patchi].size();
+    }
+    std::vector<double> u(nPoints), v(nPoints);
+    check(vpm_point_set_velocity(vpm_, centreSet_, u.size(), u.data(), v.data()), "u^");
+    phaseTime_[1] = clock.timeIncrement();
     forAll(Uhat, celli)
     {
         Uhat[celli] = vector(u[celli], v[celli], 0);
     }
 
-    // u^ at face centres: phi^ and the boundary values of u^
-    check(vpm_point_set_update(vpm_, faceSet_, t), "face centres");
-    label nFaces = mesh_.nInternalFaces();
-    forAll(mesh_.boundary(), patchi)
-    {
-        // Empty patches have no face values
-        nFaces += mesh_.Cf().boundaryField()[patchi].size();
-    }
-    u.resize(nFaces);
-    v.resize(nFaces);
-    check(vpm_point_set_velocity(vpm_, faceSet_, u.size(), u.data(), v.data()), "face u^");
     const surfaceVectorField& Sf = mesh_.Sf();
+    label k = mesh_.nCells();
     forAll(phiHat, facei)
     {
-        phiHat[facei] = u[facei]*Sf[facei].x() + v[facei]*Sf[facei].y();
+        phiHat[facei] = u[k]*Sf[facei].x() + v[k]*Sf[facei].y();
+        ++k;
     }
-    label k = mesh_.nInternalFaces();
     forAll(mesh_.boundary(), patchi)
     {
         fvsPatchScalarField& phip = phiHat.boundaryFieldRef()[patchi];
@@ -271,7 +268,9 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
     }
 
     // The source integrated along every face segment, with u~ from t^n at the ends
+    clock.timeIncrement();
     check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
+    phaseTime_[2] = clock.timeIncrement();
     const label nSeg = segmentFace_.size();
     std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
     const labelUList& own = mesh_.owner();
@@ -356,11 +355,11 @@ Foam::splitVelocity::splitVelocity
     p_(p),
     nu_(nu),
     vpm_(nullptr),
-    cellSet_(0),
-    faceSet_(0),
+    centreSet_(0),
     segmentSet_(0),
     stepLibraryTime_(0),
-    totalLibraryTime_(0)
+    totalLibraryTime_(0),
+    phaseTime_(Zero)
 {
     const fileName config(mesh_.time().constant()/"vpmProperties.toml");
     if (!isFile(config))
@@ -518,10 +517,13 @@ void Foam::splitVelocity::correct()
             search_(),
             *UtildePtr_,
             fvc::grad(*UtildePtr_),
-            average(mesh_.C().primitiveField()).z()
+            average(mesh_.C().primitiveField()).z(),
+            0
         };
         check(vpm_advance(vpm_, t0, dt, sampleUtilde, &sampler), "advance");
+        phaseTime_[3] = sampler.seconds;
     }
+    phaseTime_[0] = clock.elapsedTime();
 
     // u^, phi^ and the source at t^(n+1), with u~ of t^n in the source
     evaluate(runTime.value(), true);
@@ -622,14 +624,18 @@ void Foam::splitVelocity::report() const
     {
         return;
     }
-    size_t n = 0, removed = 0;
+    size_t n = 0, removed = 0, remeshes = 0;
     check(vpm_particle_count(vpm_, &n), "particle count");
     check(vpm_removed_count(vpm_, &removed), "removed count");
+    check(vpm_remesh_count(vpm_, &remeshes), "remesh count");
     Info<< "splitVelocity: particles = " << label(n)
-        << " (removed " << label(removed) << ")"
+        << " (removed " << label(removed) << ", remeshes " << label(remeshes) << ")"
         << ", max|Uhat| = " << gMax(mag(UhatPtr_().primitiveField()))
         << ", library time = " << stepLibraryTime_ << " s"
-        << " (total " << totalLibraryTime_ << " s)" << endl;
+        << " (advance " << phaseTime_[0] << " of which sampling " << phaseTime_[3]
+        << ", cells+faces " << phaseTime_[1]
+        << ", face sources " << phaseTime_[2] << "; total " << totalLibraryTime_ << " s)"
+        << endl;
 }
 
 

@@ -82,8 +82,7 @@ class splitVelocity
         autoPtr<meshSearch> search_;
 
         //- Library point and segment sets
-        size_t cellSet_;
-        size_t faceSet_;
+        size_t centreSet_;
         size_t segmentSet_;
 
         //- Faces of the segment set: internal faces, then (patch, face) of fixed-p patches
@@ -99,6 +98,10 @@ class splitVelocity
         //- Wall time spent in the library this step and in total [s]
         scalar stepLibraryTime_;
         scalar totalLibraryTime_;
+
+        //- This step's time in advance, cell and face u^, face sources, and the
+        //  sampling of u~ within advance [s]
+        FixedList<scalar, 4> phaseTime_;
 
 
     // Private Member Functions

@@ -92,9 +92,7 @@ impl Drop for FpTrapsMasked {
 /// rayon's workers inherit the FP environment of the thread that starts them, which might
 /// trap; make each one mask traps for good when it starts.
 fn start_thread_pool() {
-    let _ = rayon::ThreadPoolBuilder::new()
-        .start_handler(|_| std::mem::forget(FpTrapsMasked::new()))
-        .build_global();
+    let _ = rayon::ThreadPoolBuilder::new().start_handler(|_| std::mem::forget(FpTrapsMasked::new())).build_global();
 }
 
 /// Run `body`, turning errors and panics into a status and a message prefixed by `call`.
@@ -177,7 +175,13 @@ fn path_arg(p: *const c_char, name: &str) -> std::result::Result<PathBuf, Failur
     Ok(PathBuf::from(s.to_str().map_err(|_| Failure::Arg(format!("path `{name}` is not UTF-8")))?))
 }
 
-fn columns(n: usize, x: *const f64, y: *const f64, g: *const f64, s: *const f64) -> std::result::Result<Particles, Failure> {
+fn columns(
+    n: usize,
+    x: *const f64,
+    y: *const f64,
+    g: *const f64,
+    s: *const f64,
+) -> std::result::Result<Particles, Failure> {
     Ok(Particles::from_columns(
         slice(x, n, "x")?.to_vec(),
         slice(y, n, "y")?.to_vec(),
@@ -224,7 +228,7 @@ pub extern "C" fn vpm_describe(solver: *const VpmSolver, buf: *mut c_char, len: 
         let p = c.particles();
         let cfg = c.config();
         let text = format!(
-            "{} particles (sigma {} m, spacing {} m), FMM tol {:.1e}, PSE diffusion {}, free stream {}",
+            "{} particles (sigma {} m, spacing {} m), FMM tol {:.1e}, PSE diffusion {}, remesh {}, free stream {}",
             p.len(),
             cfg.particles.sigma(),
             cfg.particles.spacing,
@@ -232,6 +236,11 @@ pub extern "C" fn vpm_describe(solver: *const VpmSolver, buf: *mut c_char, len: 
             match c.diffusion() {
                 Some(d) => format!("on (nu {})", d.nu),
                 None => "off".into(),
+            },
+            if cfg.remesh.rotation > 0.0 {
+                format!("every {} rad of rotation", cfg.remesh.rotation)
+            } else {
+                "off".into()
             },
             cfg.free_stream.map_or("none".into(), |f| format!("({}, {})", f.u, f.v)),
         );
@@ -260,6 +269,15 @@ pub extern "C" fn vpm_particle_count(solver: *const VpmSolver, n: *mut usize) ->
 pub extern "C" fn vpm_removed_count(solver: *const VpmSolver, n: *mut usize) -> c_int {
     guard("vpm_removed_count", || {
         *arg_mut(n, "n")? = arg(solver, "solver")?.coupler.removed_total();
+        Ok(())
+    })
+}
+
+/// Number of remeshes so far.
+#[no_mangle]
+pub extern "C" fn vpm_remesh_count(solver: *const VpmSolver, n: *mut usize) -> c_int {
+    guard("vpm_remesh_count", || {
+        *arg_mut(n, "n")? = arg(solver, "solver")?.coupler.remeshes();
         Ok(())
     })
 }
@@ -357,7 +375,9 @@ impl MeshVelocity {
         let n = x.len();
         let mut inside = vec![0u8; n];
         // SAFETY: all arrays have length n; the callback was given by the caller of vpm_advance.
-        let rc = unsafe { (self.sample)(self.ctx, n, x.as_ptr(), y.as_ptr(), u.as_mut_ptr(), v.as_mut_ptr(), inside.as_mut_ptr()) };
+        let rc = unsafe {
+            (self.sample)(self.ctx, n, x.as_ptr(), y.as_ptr(), u.as_mut_ptr(), v.as_mut_ptr(), inside.as_mut_ptr())
+        };
         if rc != 0 {
             self.fail(format!("the mesh velocity sampler returned {rc}"));
         }
@@ -517,7 +537,13 @@ pub extern "C" fn vpm_point_set_update(solver: *mut VpmSolver, id: usize, time: 
 
 /// û, v̂ (m/s) of point set `id` at its latest level; arrays of the set's length `m`.
 #[no_mangle]
-pub extern "C" fn vpm_point_set_velocity(solver: *const VpmSolver, id: usize, m: usize, u: *mut f64, v: *mut f64) -> c_int {
+pub extern "C" fn vpm_point_set_velocity(
+    solver: *const VpmSolver,
+    id: usize,
+    m: usize,
+    u: *mut f64,
+    v: *mut f64,
+) -> c_int {
     guard("vpm_point_set_velocity", || {
         let set = point_set(arg(solver, "solver")?, id)?;
         if m != set.len() {
@@ -541,7 +567,9 @@ pub extern "C" fn vpm_point_set_vorticity(solver: *const VpmSolver, id: usize, m
         if m != set.len() {
             return Err(VpmError::LengthMismatch { what: "point set arrays", got: m, expected: set.len() }.into());
         }
-        let w = set.vorticity().ok_or_else(|| Failure::Arg(format!("point set {id} has no vorticity: create it with VPM_WANT_VORTICITY and update it")))?;
+        let w = set.vorticity().ok_or_else(|| {
+            Failure::Arg(format!("point set {id} has no vorticity: create it with VPM_WANT_VORTICITY and update it"))
+        })?;
         slice_mut(omega, m, "omega")?.copy_from_slice(w);
         Ok(())
     })
@@ -683,7 +711,18 @@ mod tests {
         let x = [0.1, f64::NAN];
         let y = [0.0, 0.0];
         let (mut u, mut v) = ([0.0; 2], [0.0; 2]);
-        let rc = vpm_induce(h, 2, x.as_ptr(), y.as_ptr(), u.as_mut_ptr(), v.as_mut_ptr(), null_mut(), null_mut(), null_mut(), null_mut());
+        let rc = vpm_induce(
+            h,
+            2,
+            x.as_ptr(),
+            y.as_ptr(),
+            u.as_mut_ptr(),
+            v.as_mut_ptr(),
+            null_mut(),
+            null_mut(),
+            null_mut(),
+            null_mut(),
+        );
         assert_eq!(rc, VPM_ERROR);
         assert!(last().contains("target 1"), "{}", last());
         let g = [f64::INFINITY];
@@ -717,7 +756,12 @@ mod tests {
         let mut n0 = 0;
         vpm_particle_count(h, &mut n0);
         for k in 0..20 {
-            assert_eq!(vpm_advance(h, 0.02 * k as f64, 0.02, Some(uniform_inside_x_below_half), null_mut()), VPM_OK, "{}", last());
+            assert_eq!(
+                vpm_advance(h, 0.02 * k as f64, 0.02, Some(uniform_inside_x_below_half), null_mut()),
+                VPM_OK,
+                "{}",
+                last()
+            );
         }
         let (mut n, mut gone) = (0, 0);
         vpm_particle_count(h, &mut n);

@@ -243,6 +243,35 @@ pub struct CouplingConfig {
     /// `[[vortex]]`: analytic vortices turned into particles at the start; none = no particles.
     #[serde(default, rename = "vortex")]
     pub vortices: Vec<VortexConfig>,
+    /// `[remesh]`: putting the particles back on their lattice.
+    #[serde(default)]
+    pub remesh: RemeshConfig,
+}
+
+fn one_radian() -> f64 {
+    1.0
+}
+
+/// `[remesh]`: M4′ remeshing onto the seeding lattice ([`crate::remesh`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RemeshConfig {
+    /// Remesh once the fastest-spinning particle has turned this many radians; 0 = never.
+    #[serde(default = "one_radian")]
+    pub rotation: f64,
+    /// Drop lattice nodes whose |Γ| is below this fraction of the largest.
+    #[serde(default = "default_drop_below")]
+    pub drop_below: f64,
+}
+
+fn default_drop_below() -> f64 {
+    1e-6
+}
+
+impl Default for RemeshConfig {
+    fn default() -> Self {
+        RemeshConfig { rotation: one_radian(), drop_below: default_drop_below() }
+    }
 }
 
 /// `[diffusion]` of a coupled solver: only the switch; ν is the CFD's.
@@ -312,6 +341,19 @@ impl CouplingConfig {
                     });
                 }
             }
+        }
+        let r = &self.remesh;
+        if !(r.rotation.is_finite() && r.rotation >= 0.0) {
+            return Err(Invalid {
+                path: vec![Key("remesh"), Key("rotation")],
+                message: format!("must be finite and >= 0 (0 = never remesh), got {}", r.rotation),
+            });
+        }
+        if !(0.0..1.0).contains(&r.drop_below) {
+            return Err(Invalid {
+                path: vec![Key("remesh"), Key("drop_below")],
+                message: format!("must lie in [0, 1), got {}", r.drop_below),
+            });
         }
         check_vortices(&self.vortices)
     }
@@ -492,32 +534,29 @@ fn check_vortices(vortices: &[VortexConfig]) -> std::result::Result<(), Invalid>
             fail(path, format!("must be finite, got {v}"))
         }
     };
-        for (i, v) in vortices.iter().enumerate() {
-            let at = |k: &'static str| vec![Key("vortex"), Index(i), Key(k)];
-            finite(at("x"), v.x)?;
-            finite(at("y"), v.y)?;
-            if !(v.gamma.is_finite() && v.gamma != 0.0) {
-                return fail(at("gamma"), format!("the circulation must be finite and non-zero, got {}", v.gamma));
-            }
-            match (v.kind, v.core_radius) {
-                (VortexKind::Point, Some(_)) => {
-                    return fail(at("core_radius"), "a point vortex takes its core from particles.sigma".into())
-                }
-                (VortexKind::Point, None) => {
-                    if v.radius.is_some() {
-                        return fail(
-                            at("radius"),
-                            "a point vortex is a single particle and has no seeding radius".into(),
-                        );
-                    }
-                }
-                (_, None) => return fail(vec![Key("vortex"), Index(i)], "missing `core_radius`".into()),
-                (_, Some(rc)) => positive(at("core_radius"), rc, "the core radius")?,
-            }
-            if let Some(r) = v.radius {
-                positive(at("radius"), r, "the seeding radius")?;
-            }
+    for (i, v) in vortices.iter().enumerate() {
+        let at = |k: &'static str| vec![Key("vortex"), Index(i), Key(k)];
+        finite(at("x"), v.x)?;
+        finite(at("y"), v.y)?;
+        if !(v.gamma.is_finite() && v.gamma != 0.0) {
+            return fail(at("gamma"), format!("the circulation must be finite and non-zero, got {}", v.gamma));
         }
+        match (v.kind, v.core_radius) {
+            (VortexKind::Point, Some(_)) => {
+                return fail(at("core_radius"), "a point vortex takes its core from particles.sigma".into())
+            }
+            (VortexKind::Point, None) => {
+                if v.radius.is_some() {
+                    return fail(at("radius"), "a point vortex is a single particle and has no seeding radius".into());
+                }
+            }
+            (_, None) => return fail(vec![Key("vortex"), Index(i)], "missing `core_radius`".into()),
+            (_, Some(rc)) => positive(at("core_radius"), rc, "the core radius")?,
+        }
+        if let Some(r) = v.radius {
+            positive(at("radius"), r, "the seeding radius")?;
+        }
+    }
     Ok(())
 }
 

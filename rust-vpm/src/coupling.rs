@@ -1,6 +1,7 @@
 //! The particle side of a coupled split-velocity solver: the particles, their motion with
 //! the total local velocity (Eq. 7 with u_ext = ũ from the mesh), PSE diffusion with the
-//! CFD's viscosity (Eq. 8), and the removal of particles that leave the mesh.
+//! CFD's viscosity (Eq. 8), remeshing onto the seeding lattice ([`crate::remesh`]), and the
+//! removal of particles that leave the mesh.
 //!
 //! The CFD code owns time: it calls [`Coupler::advance`] once per time step with a sampler
 //! of ũ, then evaluates û and the sources at its points ([`crate::split_velocity`]).
@@ -10,6 +11,7 @@ use crate::diffusion::Diffusion;
 use crate::error::{Result, VpmError};
 use crate::evaluate::EvalOptions;
 use crate::integrate::{ExternalVelocity, Stepper};
+use crate::remesh::{Lattice, Schedule};
 use crate::scene::{seed_vortices, Core};
 use crate::split_velocity::ParticleRates;
 use crate::{induce_self, Particles};
@@ -20,11 +22,17 @@ pub struct Coupler {
     config: CouplingConfig,
     particles: Particles,
     stepper: Stepper,
+    /// The seeding lattice and when to remesh onto it.
+    lattice: Lattice,
+    schedule: Schedule,
+    remeshes: usize,
     /// Particles removed because they left the mesh, in total.
     removed: usize,
     /// dx/dt, dy/dt (m/s) and dΓ/dt (m²/s²) of every particle at the current state, once
     /// known ([`Coupler::update_rates`]).
     rates: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
+    /// û_p (m/s) at the current state, from the same call: the next RK4 step's first stage.
+    own: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 impl Coupler {
@@ -33,7 +41,11 @@ impl Coupler {
     /// which widens the seeding radius for viscous spreading.
     pub fn new(config: CouplingConfig, nu: f64, duration: f64) -> Result<Self> {
         if !(nu.is_finite() && nu >= 0.0) {
-            return Err(VpmError::InvalidOption { name: "nu", value: nu.to_string(), reason: "must be finite and >= 0".into() });
+            return Err(VpmError::InvalidOption {
+                name: "nu",
+                value: nu.to_string(),
+                reason: "must be finite and >= 0".into(),
+            });
         }
         if !(duration.is_finite() && duration >= 0.0) {
             return Err(VpmError::InvalidOption {
@@ -48,7 +60,11 @@ impl Coupler {
         let particles = seed_vortices(&config.vortices, h, sigma, spread2, Core::Exact)?.particles;
         let diffusion = if diffuse { Some(Diffusion::for_lattice(nu, h, sigma)?) } else { None };
         let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?;
-        Ok(Coupler { config, particles, stepper, removed: 0, rates: None })
+        // The lattice of the first vortex (all are seeded on lattices of spacing h).
+        let origin = config.vortices.first().map_or((0.0, 0.0), |v| (v.x, v.y));
+        let lattice = Lattice { origin, h, sigma, drop_below: config.remesh.drop_below };
+        let schedule = Schedule::new(config.remesh.rotation);
+        Ok(Coupler { config, particles, stepper, lattice, schedule, remeshes: 0, removed: 0, rates: None, own: None })
     }
 
     /// The configuration.
@@ -66,6 +82,7 @@ impl Coupler {
         p.validate()?;
         self.particles = p;
         self.rates = None;
+        self.own = None;
         Ok(())
     }
 
@@ -73,6 +90,7 @@ impl Coupler {
     pub fn add_particles(&mut self, p: &Particles) -> Result<()> {
         p.validate()?;
         self.rates = None;
+        self.own = None;
         self.particles.x.extend_from_slice(&p.x);
         self.particles.y.extend_from_slice(&p.y);
         self.particles.gamma.extend_from_slice(&p.gamma);
@@ -91,7 +109,7 @@ impl Coupler {
     }
 
     /// Advance the particles from `t` to `t + dt` (s) by RK4 (Eq. 7) with PSE (Eq. 8),
-    /// moving with û_p plus `u_tilde`, the CFD's remaining velocity.
+    /// moving with û_p plus `u_tilde`, the CFD's remaining velocity; then remesh if due.
     pub fn advance(&mut self, t: f64, dt: f64, u_tilde: &dyn ExternalVelocity) -> Result<()> {
         if let Some(d) = self.stepper.diffusion() {
             if dt > d.max_stable_dt() {
@@ -107,8 +125,24 @@ impl Coupler {
                 });
             }
         }
-        self.rates = None;
-        self.stepper.step(&mut self.particles, t, dt, u_tilde)
+        // The state has not changed since update_rates, if that came last: reuse its û_p
+        // and Γ̇ as the first RK4 stage.
+        let (rates, own) = (self.rates.take(), self.own.take());
+        let first = match (&rates, &own) {
+            (Some((_, _, dg)), Some((u, v))) => Some((u.as_slice(), v.as_slice(), dg.as_slice())),
+            _ => None,
+        };
+        self.stepper.step_with_first_stage(&mut self.particles, t, dt, u_tilde, first)?;
+        if self.schedule.after_step(&self.particles, dt, self.config.fmm.tol)? {
+            self.particles = self.lattice.remesh(&self.particles)?;
+            self.remeshes += 1;
+        }
+        Ok(())
+    }
+
+    /// Remeshes so far.
+    pub fn remeshes(&self) -> usize {
+        self.remeshes
     }
 
     /// Compute the particles' rates at the current state: dx/dt = û_p + `u_tilde` (Eq. 21;
@@ -128,6 +162,7 @@ impl Coupler {
             d.rate(&self.particles, &mut dgamma)?;
         }
         self.rates = Some((u, v, dgamma));
+        self.own = Some((own.u, own.v));
         Ok(())
     }
 
@@ -159,6 +194,7 @@ impl Coupler {
         }
         if k < n {
             self.rates = None;
+            self.own = None;
         }
         self.removed += n - k;
         Ok(n - k)
@@ -213,8 +249,9 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("p.toml:3:1:") && e.contains("did you mean `sigma`"), "{e}");
-        let cfg = CouplingConfig::from_toml_str(&CASE.replace("core_radius = 0.1", "core_radius = 0.02"), Path::new("p"))
-            .unwrap();
+        let cfg =
+            CouplingConfig::from_toml_str(&CASE.replace("core_radius = 0.1", "core_radius = 0.02"), Path::new("p"))
+                .unwrap();
         let e = Coupler::new(cfg, 0.0, 0.0).unwrap_err().to_string();
         assert!(e.contains("needs σ < r_c/√2"), "{e}");
     }

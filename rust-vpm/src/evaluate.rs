@@ -162,6 +162,47 @@ pub fn induce(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOptions)
     fmm::evaluate(particles, tx, ty, opts)
 }
 
+/// [`induce`] for several strength sets of the same particles at the same targets, each
+/// `(strengths, gradient)`; the FMM builds its tree once for all (see
+/// [`fmm::evaluate_many`]). Strength sets must have one finite value per particle.
+pub fn induce_many(
+    particles: &Particles,
+    strengths: &[(&[f64], bool)],
+    tx: &[f64],
+    ty: &[f64],
+    tol: f64,
+    method: Method,
+) -> Result<Vec<Evaluation>> {
+    EvalOptions { tol, gradient: false, method }.validate()?;
+    particles.validate()?;
+    validate_targets(tx, ty)?;
+    for &(q, _) in strengths {
+        if q.len() != particles.len() {
+            return Err(VpmError::LengthMismatch { what: "strengths", got: q.len(), expected: particles.len() });
+        }
+        if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+            return Err(VpmError::InvalidParticle { index: i, field: "strength", value: q[i], reason: "not finite" });
+        }
+    }
+    let use_direct = match method {
+        Method::Direct => true,
+        Method::Fmm => false,
+        Method::Auto => prefer_direct(particles.len(), tx.len()),
+    };
+    if use_direct || particles.is_empty() || tx.is_empty() {
+        return strengths
+            .iter()
+            .map(|&(q, gradient)| {
+                let p = Particles { gamma: q.to_vec(), ..particles.clone() };
+                induce(&p, tx, ty, &EvalOptions { tol, gradient, method: Method::Direct })
+            })
+            .collect();
+    }
+    let gradient = strengths.iter().any(|s| s.1);
+    let params = fmm::FmmParams::for_tolerance(tol, gradient, particles.sigma_max());
+    Ok(fmm::evaluate_many(particles, strengths, tx, ty, &params))
+}
+
 /// Self-induced velocity û_p of the particles (targets = particle positions).
 pub fn induce_self(particles: &Particles, opts: &EvalOptions) -> Result<Evaluation> {
     induce(particles, &particles.x, &particles.y, opts)

@@ -59,41 +59,150 @@ pub fn evaluate(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOption
 /// [`evaluate`] with explicit parameters: for calibration, and for tests that show what
 /// happens when the regularization rule is broken (`r_cut = 0`).
 pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bool, params: &FmmParams) -> Evaluation {
+    evaluate_many(particles, &[(&particles.gamma, gradient)], tx, ty, params).pop().expect("one strength set")
+}
+
+/// The fields of the same particles carrying several strength sets (Γ, or e.g. Γu for the
+/// chain rule of ∂û/∂t), each with or without the gradient, at the same targets: the tree
+/// and its interaction lists, a good part of the cost, are built once. `params` must suit
+/// the most demanding set (the gradient order if any set wants the gradient).
+///
+/// Targets far from the whole particle cloud (distance to its centre ≥ R/0.45 and ≥
+/// R + r_cut, R the cloud's radius; the separation [`ex::CONVERGENCE_RATIO`] that the order
+/// is chosen for) take one multipole expansion of all particles instead of the tree. That is
+/// the common case of a coupled solver, a compact vortex on a large mesh: the tree over
+/// every mesh point cost ~0.25 µs a target, the single expansion a few ns.
+pub fn evaluate_many(
+    particles: &Particles,
+    strengths: &[(&[f64], bool)],
+    tx: &[f64],
+    ty: &[f64],
+    params: &FmmParams,
+) -> Vec<Evaluation> {
+    let n = particles.len();
+    if n == 0 || tx.is_empty() {
+        return evaluate_many_tree(particles, strengths, tx, ty, params);
+    }
+    let (x0, x1, y0, y1) = particles
+        .x
+        .iter()
+        .zip(&particles.y)
+        .fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |b, (&x, &y)| {
+            (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y))
+        });
+    let zc = C64::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
+    let radius = (0..n).map(|i| (C64::new(particles.x[i], particles.y[i]) - zc).norm()).fold(0.0, f64::max);
+    let separation = (radius / ex::CONVERGENCE_RATIO).max(radius + params.r_cut);
+    let far: Vec<bool> =
+        (0..tx.len()).into_par_iter().map(|k| (C64::new(tx[k], ty[k]) - zc).norm() >= separation).collect();
+    let n_far = far.iter().filter(|&&f| f).count();
+    if n_far == 0 || radius == 0.0 {
+        return evaluate_many_tree(particles, strengths, tx, ty, params);
+    }
+    let t0 = Instant::now();
+    let near: Vec<usize> = (0..tx.len()).filter(|&k| !far[k]).collect();
+    let (nx, ny): (Vec<f64>, Vec<f64>) = near.iter().map(|&k| (tx[k], ty[k])).unzip();
+    let near_ev = evaluate_many_tree(particles, strengths, &nx, &ny, params);
+    let p = params.order;
+    // The tolerance the order was chosen for, at the separation ratio.
+    let tol_of_order = ex::CONVERGENCE_RATIO.powi(p as i32 - 2);
+    strengths
+        .iter()
+        .zip(near_ev)
+        .map(|(&(strength, gradient), ne)| {
+            let mut m = vec![C64::new(0.0, 0.0); p];
+            ex::p2m(&particles.x, &particles.y, strength, zc.re, zc.im, radius, &mut m);
+            let nc = direct::components(gradient);
+            let mut vals = vec![0.0; tx.len() * nc];
+            vals.par_chunks_mut(nc).enumerate().filter(|(k, _)| far[*k]).for_each(|(k, o)| {
+                // Terms decay as (R/|z − z_c|)^k: far out a few meet the tolerance (the +2
+                // covers the gradient's extra factor k, as the order rule does).
+                let z = C64::new(tx[k], ty[k]);
+                let ratio = radius / (z - zc).norm();
+                let terms = ((tol_of_order.ln() / ratio.ln()).ceil() as usize + 2).clamp(1, p);
+                let (w, dw) = ex::m2p(&m[..terms], zc, radius, z, gradient);
+                // As in the leaf pass: w = u − iv, dw/dz = ∂u/∂x − i ∂v/∂x (irrotational here).
+                o[0] = w.re;
+                o[1] = -w.im;
+                if gradient {
+                    o[2] = dw.re;
+                    o[3] = -dw.im;
+                    o[4] = -dw.im;
+                    o[5] = -dw.re;
+                }
+            });
+            let mut induced = Induced::from_interleaved(&vals, gradient);
+            for (j, &k) in near.iter().enumerate() {
+                induced.u[k] = ne.induced.u[j];
+                induced.v[k] = ne.induced.v[j];
+                if let (Some(g), Some(gn)) = (induced.gradient.as_mut(), ne.induced.gradient.as_ref()) {
+                    g.dudx[k] = gn.dudx[j];
+                    g.dudy[k] = gn.dudy[j];
+                    g.dvdx[k] = gn.dvdx[j];
+                    g.dvdy[k] = gn.dvdy[j];
+                }
+            }
+            Evaluation {
+                induced,
+                method: ne.method,
+                timings: Timings {
+                    tree: ne.timings.tree,
+                    evaluate: ne.timings.evaluate + t0.elapsed().as_secs_f64() / strengths.len() as f64,
+                },
+            }
+        })
+        .collect()
+}
+
+/// [`evaluate_many`] through the tree for every target.
+fn evaluate_many_tree(
+    particles: &Particles,
+    strengths: &[(&[f64], bool)],
+    tx: &[f64],
+    ty: &[f64],
+    params: &FmmParams,
+) -> Vec<Evaluation> {
     let t0 = Instant::now();
     let p = params.order;
     let tree = Tree::build(&particles.x, &particles.y, tx, ty, params.leaf_capacity.max(1));
     let lists = tree.interaction_lists(params.r_cut, p);
-    let tree_seconds = t0.elapsed().as_secs_f64();
-
-    let t1 = Instant::now();
-    let gamma: Vec<f64> = tree.src_order.par_iter().map(|&i| particles.gamma[i as usize]).collect();
-    let src = Sources {
-        x: tree.sx.clone(),
-        y: tree.sy.clone(),
-        k: gamma.par_iter().map(|g| g * kernel::INV_2PI).collect(),
-        a: tree.src_order.par_iter().map(|&i| 0.5 / (particles.sigma[i as usize].powi(2))).collect(),
-    };
-    let binom = Binomials::new(p);
-    let multipoles = upward_pass(&tree, &gamma, p, &binom);
-    let locals = downward_pass(&tree, &lists, &gamma, &multipoles, p, &binom);
-    let sorted = leaf_pass(&tree, &lists, &src, &multipoles, &locals, p, gradient, params.r_cut);
-
-    // Back to the caller's target order.
-    let nc = direct::components(gradient);
+    let tree_seconds = t0.elapsed().as_secs_f64() / strengths.len().max(1) as f64;
     let mut sorted_index = vec![0u32; tx.len()];
     for (k, &orig) in tree.tgt_order.iter().enumerate() {
         sorted_index[orig as usize] = k as u32;
     }
-    let mut vals = vec![0.0; tx.len() * nc];
-    vals.par_chunks_mut(nc).zip(sorted_index.par_iter()).for_each(|(o, &k)| {
-        let k = k as usize;
-        o.copy_from_slice(&sorted[k * nc..(k + 1) * nc]);
-    });
-    Evaluation {
-        induced: Induced::from_interleaved(&vals, gradient),
-        method: MethodUsed::Fmm { order: p },
-        timings: Timings { tree: tree_seconds, evaluate: t1.elapsed().as_secs_f64() },
-    }
+    let binom = Binomials::new(p);
+    let a: Vec<f64> = tree.src_order.par_iter().map(|&i| 0.5 / (particles.sigma[i as usize].powi(2))).collect();
+
+    strengths
+        .iter()
+        .map(|&(strength, gradient)| {
+            let t1 = Instant::now();
+            let gamma: Vec<f64> = tree.src_order.par_iter().map(|&i| strength[i as usize]).collect();
+            let src = Sources {
+                x: tree.sx.clone(),
+                y: tree.sy.clone(),
+                k: gamma.par_iter().map(|g| g * kernel::INV_2PI).collect(),
+                a: a.clone(),
+            };
+            let multipoles = upward_pass(&tree, &gamma, p, &binom);
+            let locals = downward_pass(&tree, &lists, &gamma, &multipoles, p, &binom);
+            let sorted = leaf_pass(&tree, &lists, &src, &multipoles, &locals, p, gradient, params.r_cut);
+
+            // Back to the caller's target order.
+            let nc = direct::components(gradient);
+            let mut vals = vec![0.0; tx.len() * nc];
+            vals.par_chunks_mut(nc).zip(sorted_index.par_iter()).for_each(|(o, &k)| {
+                let k = k as usize;
+                o.copy_from_slice(&sorted[k * nc..(k + 1) * nc]);
+            });
+            Evaluation {
+                induced: Induced::from_interleaved(&vals, gradient),
+                method: MethodUsed::Fmm { order: p },
+                timings: Timings { tree: tree_seconds, evaluate: t1.elapsed().as_secs_f64() },
+            }
+        })
+        .collect()
 }
 
 fn centre(tree: &Tree, b: usize) -> C64 {

@@ -127,6 +127,20 @@ impl Stepper {
     /// On a non-finite stage derivative or result, `p` is left at its state at time `t` and
     /// [`VpmError::Diverged`] names the first offending particle.
     pub fn step(&mut self, p: &mut Particles, t: f64, dt: f64, ext: &dyn ExternalVelocity) -> Result<()> {
+        self.step_with_first_stage(p, t, dt, ext, None)
+    }
+
+    /// [`Stepper::step`] given the first stage's self-induced velocity û_p and PSE rate at
+    /// the state `p` (a coupled solver has them from the end of its previous step), saving
+    /// one evaluation of each. Ignored if their lengths do not match `p`.
+    pub fn step_with_first_stage(
+        &mut self,
+        p: &mut Particles,
+        t: f64,
+        dt: f64,
+        ext: &dyn ExternalVelocity,
+        first: Option<(&[f64], &[f64], &[f64])>,
+    ) -> Result<()> {
         if !t.is_finite() {
             return Err(VpmError::InvalidOption {
                 name: "t",
@@ -158,15 +172,26 @@ impl Stepper {
         for s in 0..4 {
             let t_s = if s == 0 { t } else { t + RK4_NODES[s - 1] * dt };
             // Stage derivative k_s at the current stage state.
-            let ind = induce_self(&self.stage, &self.opts)?.induced;
+            let given = first.filter(|f| s == 0 && f.0.len() == n && f.1.len() == n && f.2.len() == n);
+            let computed;
+            let (own_u, own_v): (&[f64], &[f64]) = match given {
+                Some((u, v, dg)) => {
+                    self.dgamma.copy_from_slice(dg);
+                    (u, v)
+                }
+                None => {
+                    computed = induce_self(&self.stage, &self.opts)?.induced;
+                    if let Some(d) = &self.diffusion {
+                        d.rate(&self.stage, &mut self.dgamma)?;
+                    }
+                    (&computed.u, &computed.v)
+                }
+            };
             ext.velocity(&self.stage.x, &self.stage.y, t_s, &mut self.ext_u, &mut self.ext_v);
-            if let Some(d) = &self.diffusion {
-                d.rate(&self.stage, &mut self.dgamma)?;
-            }
             let w = RK4_WEIGHTS[s];
             for i in 0..n {
-                let kx = ind.u[i] + self.ext_u[i];
-                let ky = ind.v[i] + self.ext_v[i];
+                let kx = own_u[i] + self.ext_u[i];
+                let ky = own_v[i] + self.ext_v[i];
                 let kg = self.dgamma[i];
                 if !(kx.is_finite() && ky.is_finite() && kg.is_finite()) {
                     let (field, value) = if !kx.is_finite() {

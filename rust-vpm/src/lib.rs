@@ -17,6 +17,7 @@
 //! | [`vorticity`] | ω̂ and ∇²û at points (short-range Gaussian sums) | Eqs. 4, 8 |
 //! | [`integrate`] | RK4 convection | Eq. 7 |
 //! | [`diffusion`] | particle strength exchange | Eq. 8 |
+//! | [`remesh`] | M4′ remeshing onto the lattice | |
 //! | [`config`] | scene configuration (TOML) | |
 //! | [`io`] | CSV / NumPy / VTK particle and point files | |
 //! | [`scene`] | initial vortices and pure-Lagrangian runs | |
@@ -39,6 +40,7 @@ pub mod integrate;
 pub mod io;
 pub mod kernel;
 pub mod particles;
+pub mod remesh;
 pub mod scene;
 pub mod split_velocity;
 pub mod tree;

@@ -30,7 +30,7 @@
 //! solver turns into a face-normal force balanced against snGrad(p).
 
 use crate::error::{Result, VpmError};
-use crate::evaluate::{induce, EvalOptions, Gradient, Method};
+use crate::evaluate::{induce, induce_many, EvalOptions, Gradient, Method};
 use crate::vorticity::{laplacian_at, vorticity_at};
 use crate::Particles;
 
@@ -125,19 +125,27 @@ impl PointSet {
         time: f64,
     ) -> Result<()> {
         if !time.is_finite() {
-            return Err(VpmError::InvalidOption { name: "time", value: time.to_string(), reason: "must be finite".into() });
+            return Err(VpmError::InvalidOption {
+                name: "time",
+                value: time.to_string(),
+                reason: "must be finite".into(),
+            });
         }
-        let opts = EvalOptions { tol, gradient: self.wants.gradient, method };
-        let ind = induce(particles, &self.x, &self.y, &opts)?.induced;
-        self.u = ind.u;
-        self.v = ind.v;
-        self.gradient = ind.gradient;
-        self.laplacian = if self.wants.laplacian { Some(laplacian_at(particles, &self.x, &self.y, tol)?) } else { None };
-        self.vorticity = if self.wants.vorticity { Some(vorticity_at(particles, &self.x, &self.y, tol)?) } else { None };
-        self.ddt = match (self.wants.gradient, rates) {
-            (true, Some(r)) => Some(chain_rule_ddt(particles, r, &self.x, &self.y, tol, method)?),
-            _ => None,
-        };
+        match (self.wants.gradient, rates) {
+            (true, Some(r)) => {
+                let (ind, ddt) = field_and_chain_rule_ddt(particles, r, &self.x, &self.y, tol, method)?;
+                (self.u, self.v, self.gradient, self.ddt) = (ind.u, ind.v, ind.gradient, Some(ddt));
+            }
+            _ => {
+                let opts = EvalOptions { tol, gradient: self.wants.gradient, method };
+                let ind = induce(particles, &self.x, &self.y, &opts)?.induced;
+                (self.u, self.v, self.gradient, self.ddt) = (ind.u, ind.v, ind.gradient, None);
+            }
+        }
+        self.laplacian =
+            if self.wants.laplacian { Some(laplacian_at(particles, &self.x, &self.y, tol)?) } else { None };
+        self.vorticity =
+            if self.wants.vorticity { Some(vorticity_at(particles, &self.x, &self.y, tol)?) } else { None };
         self.time = Some(time);
         Ok(())
     }
@@ -202,12 +210,20 @@ impl PointSet {
             });
         };
         if !(nu.is_finite() && nu >= 0.0) {
-            return Err(VpmError::InvalidOption { name: "nu", value: nu.to_string(), reason: "must be finite and >= 0".into() });
+            return Err(VpmError::InvalidOption {
+                name: "nu",
+                value: nu.to_string(),
+                reason: "must be finite and >= 0".into(),
+            });
         }
         for i in 0..n {
             let (ut, vt) = (u_tilde[i], v_tilde[i]);
             if !(ut.is_finite() && vt.is_finite()) {
-                return Err(VpmError::InvalidTarget { index: i, field: "u_tilde", value: if ut.is_finite() { vt } else { ut } });
+                return Err(VpmError::InvalidTarget {
+                    index: i,
+                    field: "u_tilde",
+                    value: if ut.is_finite() { vt } else { ut },
+                });
             }
             // Convecting velocity ũ + û (Eq. 14).
             let (cu, cv) = (ut + self.u[i], vt + self.v[i]);
@@ -218,46 +234,57 @@ impl PointSet {
     }
 }
 
-/// ∂û/∂t at the targets by the chain rule (module notes): three evaluations of the same
-/// particles with strengths Γu, Γv (with gradients) and Γ̇.
-fn chain_rule_ddt(
+/// û with ∇û, and ∂û/∂t by the chain rule (module notes), at the targets: four strength
+/// sets of the same particles, Γ and Γu, Γv (with gradients) and Γ̇, on one FMM tree.
+fn field_and_chain_rule_ddt(
     particles: &Particles,
     r: ParticleRates,
     tx: &[f64],
     ty: &[f64],
     tol: f64,
     method: Method,
-) -> Result<(Vec<f64>, Vec<f64>)> {
+) -> Result<(crate::Induced, (Vec<f64>, Vec<f64>))> {
     let n = particles.len();
     for (what, len) in [("particle u", r.u.len()), ("particle v", r.v.len()), ("particle dgamma", r.dgamma.len())] {
         if len != n {
             return Err(VpmError::LengthMismatch { what, got: len, expected: n });
         }
     }
-    let with_strength = |q: Vec<f64>| Particles { gamma: q, ..particles.clone() };
     let g = &particles.gamma;
-    let grad = EvalOptions { tol, gradient: true, method };
-    let a = induce(&with_strength((0..n).map(|i| g[i] * r.u[i]).collect()), tx, ty, &grad)?.induced;
-    let b = induce(&with_strength((0..n).map(|i| g[i] * r.v[i]).collect()), tx, ty, &grad)?.induced;
-    let c = induce(&with_strength(r.dgamma.to_vec()), tx, ty, &EvalOptions { gradient: false, ..grad })?.induced;
-    let (ga, gb) = (a.gradient.expect("gradient requested"), b.gradient.expect("gradient requested"));
+    let gu: Vec<f64> = (0..n).map(|i| g[i] * r.u[i]).collect();
+    let gv: Vec<f64> = (0..n).map(|i| g[i] * r.v[i]).collect();
+    let sets: [(&[f64], bool); 4] = [(g, true), (&gu, true), (&gv, true), (r.dgamma, false)];
+    let [base, a, b, c]: [crate::Evaluation; 4] = induce_many(particles, &sets, tx, ty, tol, method)?
+        .try_into()
+        .map_err(|_| VpmError::InvalidOption { name: "strength sets", value: "4".into(), reason: "internal".into() })?;
+    let (ga, gb) = (a.induced.gradient.unwrap_or_default(), b.induced.gradient.unwrap_or_default());
+    let c = c.induced;
     let dudt = (0..tx.len()).map(|k| c.u[k] - ga.dudx[k] - gb.dudy[k]).collect();
     let dvdt = (0..tx.len()).map(|k| c.v[k] - ga.dvdx[k] - gb.dvdy[k]).collect();
-    Ok((dudt, dvdt))
+    Ok((base.induced, (dudt, dvdt)))
 }
 
 /// 3-point Gauss–Legendre nodes on [0, 1] and weights.
 pub const GAUSS3_NODES: [f64; 3] = [0.112_701_665_379_258_3, 0.5, 0.887_298_334_620_741_7];
 pub const GAUSS3_WEIGHTS: [f64; 3] = [5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0];
 
-/// Straight segments a_k → b_k along which the momentum source is integrated.
+/// Segments farther than this many of their own lengths from every particle take the
+/// midpoint rule: the source varies there on the scale of the distance d, so the rule errs
+/// by (L/d)²/24 ≤ 4e-4 of the local f, and a typical mesh has most of its faces that far out.
+pub const MIDPOINT_DISTANCE: f64 = 10.0;
+
+/// Straight segments a_k → b_k along which the momentum source is integrated: by 3-point
+/// Gauss–Legendre near the particles, by the midpoint rule far from them
+/// ([`MIDPOINT_DISTANCE`]).
 #[derive(Debug, Clone)]
 pub struct SegmentSet {
     ax: Vec<f64>,
     ay: Vec<f64>,
     bx: Vec<f64>,
     by: Vec<f64>,
-    /// The Gauss points, three per segment in order.
+    /// Index of each segment's first quadrature point, and (last entry) the point count.
+    first: Vec<usize>,
+    /// The quadrature points of the latest update, segment by segment.
     points: PointSet,
 }
 
@@ -270,16 +297,13 @@ impl SegmentSet {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: n });
             }
         }
-        let mut gx = Vec::with_capacity(3 * n);
-        let mut gy = Vec::with_capacity(3 * n);
-        for k in 0..n {
-            for s in GAUSS3_NODES {
-                gx.push(ax[k] + s * (bx[k] - ax[k]));
-                gy.push(ay[k] + s * (by[k] - ay[k]));
+        for (what, c) in [("ax", &ax), ("ay", &ay), ("bx", &bx), ("by", &by)] {
+            if let Some(i) = c.iter().position(|v| !v.is_finite()) {
+                return Err(VpmError::InvalidTarget { index: i, field: what, value: c[i] });
             }
         }
-        let points = PointSet::new(gx, gy, Wants::SOURCE)?;
-        Ok(SegmentSet { ax, ay, bx, by, points })
+        let points = PointSet::new(Vec::new(), Vec::new(), Wants::SOURCE)?;
+        Ok(SegmentSet { ax, ay, bx, by, first: vec![0; n + 1], points })
     }
 
     /// Number of segments.
@@ -292,12 +316,22 @@ impl SegmentSet {
         self.ax.is_empty()
     }
 
-    /// The Gauss points (three per segment).
+    /// The quadrature points of the latest update.
     pub fn points(&self) -> &PointSet {
         &self.points
     }
 
-    /// Evaluate the particle field at the Gauss points (see [`PointSet::update`]).
+    /// Nodes and weights of segment `k`'s rule.
+    fn rule(&self, k: usize) -> (&'static [f64], &'static [f64]) {
+        if self.first[k + 1] - self.first[k] == 3 {
+            (&GAUSS3_NODES, &GAUSS3_WEIGHTS)
+        } else {
+            (&[0.5], &[1.0])
+        }
+    }
+
+    /// Choose each segment's rule from its distance to the particles' bounding box, then
+    /// evaluate the particle field at the quadrature points (see [`PointSet::update`]).
     pub fn update(
         &mut self,
         particles: &Particles,
@@ -306,6 +340,30 @@ impl SegmentSet {
         method: Method,
         time: f64,
     ) -> Result<()> {
+        let bbox = particles
+            .x
+            .iter()
+            .zip(&particles.y)
+            .fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&x, &y)| {
+                [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)]
+            });
+        let n = self.len();
+        let (mut gx, mut gy) = (Vec::with_capacity(3 * n), Vec::with_capacity(3 * n));
+        for k in 0..n {
+            self.first[k] = gx.len();
+            let (dx, dy) = (self.bx[k] - self.ax[k], self.by[k] - self.ay[k]);
+            let (mx, my) = (self.ax[k] + 0.5 * dx, self.ay[k] + 0.5 * dy);
+            let ox = (bbox[0] - mx).max(mx - bbox[2]).max(0.0);
+            let oy = (bbox[1] - my).max(my - bbox[3]).max(0.0);
+            let far = ox * ox + oy * oy > (MIDPOINT_DISTANCE * MIDPOINT_DISTANCE) * (dx * dx + dy * dy);
+            let nodes: &[f64] = if far { &[0.5] } else { &GAUSS3_NODES };
+            for &s in nodes {
+                gx.push(self.ax[k] + s * dx);
+                gy.push(self.ay[k] + s * dy);
+            }
+        }
+        self.first[n] = gx.len();
+        self.points = PointSet::new(gx, gy, Wants::SOURCE)?;
         self.points.update(particles, rates, tol, method, time)
     }
 
@@ -331,26 +389,36 @@ impl SegmentSet {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: n });
             }
         }
-        let mut ut = Vec::with_capacity(3 * n);
-        let mut vt = Vec::with_capacity(3 * n);
+        let m = self.points.len();
+        let (mut ut, mut vt) = (Vec::with_capacity(m), Vec::with_capacity(m));
         for k in 0..n {
-            for s in GAUSS3_NODES {
+            for &s in self.rule(k).0 {
                 ut.push(u_tilde_a[0][k] + s * (u_tilde_b[0][k] - u_tilde_a[0][k]));
                 vt.push(u_tilde_a[1][k] + s * (u_tilde_b[1][k] - u_tilde_a[1][k]));
             }
         }
-        let mut fx = vec![0.0; 3 * n];
-        let mut fy = vec![0.0; 3 * n];
+        if ut.len() != m {
+            return Err(VpmError::InvalidOption {
+                name: "segment set",
+                value: format!("{m} points"),
+                reason: "line integrals need an update first".into(),
+            });
+        }
+        let mut fx = vec![0.0; m];
+        let mut fy = vec![0.0; m];
+        let first = &self.first;
         self.points.momentum_source(nu, &ut, &vt, &mut fx, &mut fy).map_err(|e| match e {
-            // Name the segment, not the Gauss point.
+            // Name the segment, not the quadrature point.
             VpmError::InvalidTarget { index, field, value } => {
-                VpmError::InvalidTarget { index: index / 3, field, value }
+                VpmError::InvalidTarget { index: first.partition_point(|&f| f <= index) - 1, field, value }
             }
             e => e,
         })?;
         for k in 0..n {
             let (dx, dy) = (self.bx[k] - self.ax[k], self.by[k] - self.ay[k]);
-            out[k] = (0..3).map(|s| GAUSS3_WEIGHTS[s] * (fx[3 * k + s] * dx + fy[3 * k + s] * dy)).sum();
+            let w = self.rule(k).1;
+            let j = self.first[k];
+            out[k] = (0..w.len()).map(|s| w[s] * (fx[j + s] * dx + fy[j + s] * dy)).sum();
         }
         Ok(())
     }
@@ -424,8 +492,12 @@ mod tests {
         for k in 0..xs.len() {
             let (fu, fv) = ((a.u[k] - b.u[k]) / (2.0 * e), (a.v[k] - b.v[k]) / (2.0 * e));
             let scale = fu.abs().max(fv.abs()).max(1.0);
-            assert!((dudt[k] - fu).abs() < 1e-6 * scale && (dvdt[k] - fv).abs() < 1e-6 * scale,
-                "point {k}: chain rule ({}, {}) vs difference ({fu}, {fv})", dudt[k], dvdt[k]);
+            assert!(
+                (dudt[k] - fu).abs() < 1e-6 * scale && (dvdt[k] - fv).abs() < 1e-6 * scale,
+                "point {k}: chain rule ({}, {}) vs difference ({fu}, {fv})",
+                dudt[k],
+                dvdt[k]
+            );
         }
     }
 
@@ -439,7 +511,8 @@ mod tests {
 
     /// The line integral of f = ∇p̂ between two points is p̂(b) − p̂(a): for a steady vortex
     /// (ũ = 0, particles at rest) f = −(û·∇)û is a gradient, so the integrals around a
-    /// closed triangle sum to zero and a radial segment gives ∫ u_θ²/r dr.
+    /// closed triangle (3-point Gauss throughout) sum to zero and a radial line gives
+    /// ∫ u_θ²/r dr.
     #[test]
     fn line_integrals_of_the_cyclostrophic_source_are_pressure_differences() {
         let (gamma, sigma) = (0.5, 0.05);
@@ -482,6 +555,9 @@ mod tests {
             })
             .sum();
         assert!(circuit.abs() < 1e-6 * exact, "closed circuit gives {circuit:.3e} (radial {exact:.3e})");
-        assert!((radial - exact).abs() < 1e-6 * exact, "radial integral {radial} vs {exact}");
+        // Beyond r = 10 × 0.02 the radial pieces take the midpoint rule, which errs by at
+        // most (L/d)²/24 = 4e-4 of the local source.
+        assert!(seg.points().len() < 3 * n, "far pieces take one point");
+        assert!((radial - exact).abs() < 4e-4 * exact, "radial integral {radial} vs {exact}");
     }
 }

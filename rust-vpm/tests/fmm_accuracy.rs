@@ -180,3 +180,35 @@ fn degenerate_sets() {
     let e = induce(&q, &[], &[], &EvalOptions { tol: 1e-6, gradient: true, method: Method::Fmm }).unwrap();
     assert!(e.induced.u.is_empty());
 }
+
+/// A compact vortex on a large mesh, the coupled solvers' case: most targets take the
+/// single multipole of the whole cloud, the rest the tree; both must meet the tolerance,
+/// pointwise too (the far field is small, so an L2 over all targets could hide it).
+#[test]
+fn compact_cloud_on_a_large_mesh() {
+    let mut r = rng(11);
+    let (mut x, mut y) = (Vec::new(), Vec::new());
+    while x.len() < 1500 {
+        let (a, b): (f64, f64) = (r.gen_range(-0.4..0.4), r.gen_range(-0.4..0.4));
+        if a * a + b * b < 0.16 {
+            x.push(a);
+            y.push(b);
+        }
+    }
+    let p = with_strengths(x, y, 0.02, 12);
+    let (tx, ty): (Vec<f64>, Vec<f64>) = (0..300)
+        .flat_map(|i| (0..80).map(move |j| (-2.0 + (i as f64 + 0.5) / 30.0, -2.0 + (j as f64 + 0.5) / 20.0)))
+        .unzip();
+    check("cloud->mesh", &p, &tx, &ty);
+    let reference = direct_sum(&Sources::from_particles(&p), &tx, &ty, true);
+    let scale = reference.chunks(6).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max);
+    let q: Vec<f64> = p.gamma.iter().map(|g| 0.5 * g).collect();
+    let evs =
+        rust_vpm::evaluate::induce_many(&p, &[(&p.gamma, true), (&q, false)], &tx, &ty, 1e-6, Method::Fmm).unwrap();
+    for k in 0..tx.len() {
+        let (u, v) = (reference[6 * k], reference[6 * k + 1]);
+        let e0 = (evs[0].induced.u[k] - u).hypot(evs[0].induced.v[k] - v);
+        let e1 = (evs[1].induced.u[k] - 0.5 * u).hypot(evs[1].induced.v[k] - 0.5 * v);
+        assert!(e0 <= 1e-6 * scale && e1 <= 1e-6 * scale, "target {k}: errors {e0:e}, {e1:e} of max |u| {scale:e}");
+    }
+}
