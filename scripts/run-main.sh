@@ -1,15 +1,11 @@
 #!/usr/bin/env bash
-# The main job: install what is missing, build, and run the default scenes, printing
-# their accuracy against the analytic solutions. (Until the OpenFOAM coupling lands, the
-# default scenes are the pure-Lagrangian ones of rust-vpm.)
+# The main job: install what is missing (Debian's OpenFOAM v1912, its headers, the Rust
+# toolchain check), build the coupled solvers, and run the default scene: the convected
+# Lamb-Oseen vortex (cases/convected-vortex), stock pisoFoam on meshes h = 0.1, 0.05, 0.025
+# and vpmPisoFoam on h = 0.1, ending with the error-against-run-time table
+# (cases/convected-vortex/results.md). Extra arguments go to the case's Allrun, e.g.
+# --finest (adds stock h = 0.0125, ~14 min) or --end-time 1.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh rust
-[ -d "$HOME/.cargo/bin" ] && export PATH="$HOME/.cargo/bin:$PATH"
-cargo build --release -p rust-vpm --bin vpm
-out=${VPM_OUT:-results/main}
-mkdir -p "$out"
-for scene in lamb-oseen corotating-pair; do
-  echo "== vpm run rust-vpm/scenes/$scene.toml"
-  target/release/vpm run "rust-vpm/scenes/$scene.toml" --out-dir "$out/$scene" --no-progress
-done
+bash scripts/build-openfoam.sh
+cases/convected-vortex/Allrun "$@"

@@ -5,6 +5,7 @@
 #include "splitVelocity.H"
 #include "basicSymmetryFvPatchField.H"
 #include "zeroGradientFvPatchField.H"
+#include "fixedValueFvPatchField.H"
 #include "OFstream.H"
 
 #include <vector>
@@ -111,7 +112,9 @@ Foam::wordList Foam::splitVelocity::UtildePatchTypes()
     forAll(Ub, patchi)
     {
         const fvPatchVectorField& pf = Ub[patchi];
-        if (pf.fixesValue())
+        // The fixedValue family (noSlip, uniformFixedValue, timeVaryingMapped...); mixed
+        // conditions such as inletOutlet also "fix values" but switch per face: unsupported
+        if (isA<fixedValueFvPatchVectorField>(pf))
         {
             types[patchi] = "fixedValue";
             fixedValuePatches_.append(patchi);
@@ -134,7 +137,7 @@ Foam::wordList Foam::splitVelocity::UtildePatchTypes()
             FatalErrorInFunction
                 << "patch " << pf.patch().name() << ": velocity condition '"
                 << pf.type() << "' is not supported by the split-velocity method."
-                << nl << "    Supported: conditions that fix the value, zeroGradient,"
+                << nl << "    Supported: the fixedValue family, zeroGradient,"
                 << " slip/symmetry/symmetryPlane, and constraint patches."
                 << exit(FatalError);
         }

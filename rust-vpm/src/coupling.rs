@@ -59,7 +59,8 @@ impl Coupler {
         let spread2 = if diffuse { 4.0 * nu * duration } else { 0.0 };
         let particles = seed_vortices(&config.vortices, h, sigma, spread2, Core::Exact)?.particles;
         let diffusion = if diffuse { Some(Diffusion::for_lattice(nu, h, sigma)?) } else { None };
-        let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?;
+        // Diffusion is slow beside convection here (νΔt/σ² ≪ 1): one PSE rate per step.
+        let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?.with_diffusion_every_stage(false);
         // The lattice of the first vortex (all are seeded on lattices of spacing h).
         let origin = config.vortices.first().map_or((0.0, 0.0), |v| (v.x, v.y));
         let lattice = Lattice { origin, h, sigma, drop_below: config.remesh.drop_below };

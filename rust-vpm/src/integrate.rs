@@ -74,6 +74,9 @@ const RK4_NODES: [f64; 3] = [0.5, 0.5, 1.0];
 pub struct Stepper {
     opts: EvalOptions,
     diffusion: Option<Diffusion>,
+    /// Evaluate the PSE rate at every RK4 stage (true) or only at the first, holding it for
+    /// the step (false: Lie splitting, convection by RK4 and diffusion by forward Euler).
+    diffusion_every_stage: bool,
     steps_taken: usize,
     /// The stage state y₀ + c Δt k.
     stage: Particles,
@@ -95,6 +98,7 @@ impl Stepper {
         Ok(Stepper {
             opts: EvalOptions { gradient: false, ..opts },
             diffusion,
+            diffusion_every_stage: true,
             steps_taken: 0,
             stage: Particles::new(),
             ext_u: Vec::new(),
@@ -104,6 +108,16 @@ impl Stepper {
             acc_y: Vec::new(),
             acc_g: Vec::new(),
         })
+    }
+
+    /// With `false`, the PSE rate is evaluated once per step, at its start, and held over
+    /// the RK4 stages: diffusion becomes first order in Δt (forward Euler, split from the
+    /// convection). Worth it where diffusion is slow beside convection, νΔt/σ² ≪ 1, as in the
+    /// coupled solvers (νΔt/σ² ≈ 4e-3 in the convected-vortex scene), where it saves three of
+    /// the four PSE evaluations; the circulation is still conserved exactly.
+    pub fn with_diffusion_every_stage(mut self, every: bool) -> Self {
+        self.diffusion_every_stage = every;
+        self
     }
 
     /// The evaluation options in use.
@@ -181,7 +195,7 @@ impl Stepper {
                 }
                 None => {
                     computed = induce_self(&self.stage, &self.opts)?.induced;
-                    if let Some(d) = &self.diffusion {
+                    if let Some(d) = self.diffusion.as_ref().filter(|_| s == 0 || self.diffusion_every_stage) {
                         d.rate(&self.stage, &mut self.dgamma)?;
                     }
                     (&computed.u, &computed.v)
@@ -247,6 +261,37 @@ pub fn rk4_step(p: &mut Particles, t: f64, dt: f64, ext: &dyn ExternalVelocity, 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Diffusion held over the stages: circulation still exact, strengths first order in Δt
+    /// against the every-stage integration.
+    #[test]
+    fn diffusion_once_per_step_conserves_circulation_and_is_first_order() {
+        let h = 0.05;
+        let mut p0 = Particles::new();
+        for i in -6..=6 {
+            for j in -6..=6 {
+                let (x, y) = (i as f64 * h, j as f64 * h);
+                p0.push(x, y, (-(x * x + y * y) / 0.02).exp() * h * h, h);
+            }
+        }
+        let d = Diffusion::for_lattice(1e-3, h, h).unwrap();
+        let run = |dt: f64, every: bool| {
+            let mut p = p0.clone();
+            let mut st = Stepper::new(EvalOptions::default(), Some(d)).unwrap().with_diffusion_every_stage(every);
+            for k in 0..(0.2 / dt).round() as usize {
+                st.step(&mut p, k as f64 * dt, dt, &NoExternal).unwrap();
+            }
+            p
+        };
+        let g0 = p0.total_circulation();
+        let gap = |dt: f64| {
+            let (a, b) = (run(dt, false), run(dt, true));
+            assert!((a.total_circulation() - g0).abs() < 1e-15 * g0.abs().max(1.0));
+            a.gamma.iter().zip(&b.gamma).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+        };
+        let order = (gap(0.04) / gap(0.02)).log2();
+        assert!((order - 1.0).abs() < 0.2, "splitting error order {order}");
+    }
 
     #[test]
     fn free_stream_translates_exactly_and_closures_are_external_velocities() {
