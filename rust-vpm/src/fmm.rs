@@ -83,13 +83,7 @@ pub fn evaluate_many(
     if n == 0 || tx.is_empty() {
         return evaluate_many_tree(particles, strengths, tx, ty, params);
     }
-    let (x0, x1, y0, y1) = particles
-        .x
-        .iter()
-        .zip(&particles.y)
-        .fold((f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY), |b, (&x, &y)| {
-            (b.0.min(x), b.1.max(x), b.2.min(y), b.3.max(y))
-        });
+    let [x0, y0, x1, y1] = particles.bounding_box();
     let zc = C64::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
     let radius = (0..n).map(|i| (C64::new(particles.x[i], particles.y[i]) - zc).norm()).fold(0.0, f64::max);
     let separation = (radius / ex::CONVERGENCE_RATIO).max(radius + params.r_cut);

@@ -91,6 +91,16 @@ impl Particles {
         self.sigma.iter().copied().fold(0.0, f64::max)
     }
 
+    /// Bounding box [x_min, y_min, x_max, y_max] (m); infinities for an empty set.
+    pub fn bounding_box(&self) -> [f64; 4] {
+        self.x
+            .iter()
+            .zip(&self.y)
+            .fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&x, &y)| {
+                [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)]
+            })
+    }
+
     /// Total circulation Σ Γ_i (m²/s): conserved by convection and by PSE diffusion.
     pub fn total_circulation(&self) -> f64 {
         self.gamma.iter().sum()

@@ -340,13 +340,7 @@ impl SegmentSet {
         method: Method,
         time: f64,
     ) -> Result<()> {
-        let bbox = particles
-            .x
-            .iter()
-            .zip(&particles.y)
-            .fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&x, &y)| {
-                [b[0].min(x), b[1].min(y), b[2].max(x), b[3].max(y)]
-            });
+        let bbox = particles.bounding_box();
         let n = self.len();
         let (mut gx, mut gy) = (Vec::with_capacity(3 * n), Vec::with_capacity(3 * n));
         for k in 0..n {
