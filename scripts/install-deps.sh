@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # Install what this project needs and is missing on a Debian 12 machine. Idempotent: a
-# second run only checks. Usage: scripts/install-deps.sh [rust] [python]
+# second run only checks. Usage: scripts/install-deps.sh [rust] [python] [post]
 #   rust    the Rust toolchain (cargo, rustc >= 1.85) and a C compiler
 #   python  python3 with venv and pip (for the benchmark's peer and post-processing)
+#   post    the project's post-processing environment <repo>/.venv (matplotlib, from PyPI);
+#           cases' Allrun scripts use .venv/bin/python for their analysis when it exists
 set -euo pipefail
 
-want_rust=0; want_python=0
+want_rust=0; want_python=0; want_post=0
 [ $# -eq 0 ] && want_rust=1
 for a in "$@"; do
   case "$a" in
     rust) want_rust=1 ;;
     python) want_python=1 ;;
-    *) echo "install-deps: unknown component '$a' (expected: rust, python)" >&2; exit 2 ;;
+    post) want_python=1; want_post=1 ;;
+    *) echo "install-deps: unknown component '$a' (expected: rust, python, post)" >&2; exit 2 ;;
   esac
 done
 
@@ -46,5 +49,13 @@ fi
 if [ $want_python -eq 1 ]; then
   command -v python3 >/dev/null 2>&1 || apt_install python3
   python3 -c "import venv, ensurepip" 2>/dev/null || apt_install python3-venv python3-pip
+fi
+if [ $want_post -eq 1 ]; then
+  venv="$(cd "$(dirname "$0")/.." && pwd)/.venv"
+  if ! "$venv/bin/python" -c "import matplotlib" 2>/dev/null; then
+    echo "install-deps: creating $venv with matplotlib"
+    python3 -m venv "$venv"
+    "$venv/bin/pip" install --quiet --disable-pip-version-check "matplotlib>=3.7,<4"
+  fi
 fi
 exit 0

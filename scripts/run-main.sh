@@ -8,4 +8,5 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build-openfoam.sh
+bash scripts/install-deps.sh post
 cases/convected-vortex/Allrun "$@"

@@ -39,6 +39,8 @@ int vpm_create(const char* path, double nu, double duration, VpmSolver** out);
 void vpm_destroy(VpmSolver* solver);
 /* One line naming the active components, NUL-terminated into buf[len]. */
 int vpm_describe(const VpmSolver* solver, char* buf, size_t len);
+/* The active components alone (FMM tolerance, diffusion, remeshing, free stream). */
+int vpm_components(const VpmSolver* solver, char* buf, size_t len);
 
 int vpm_particle_count(const VpmSolver* solver, size_t* n);
 int vpm_removed_count(const VpmSolver* solver, size_t* n);

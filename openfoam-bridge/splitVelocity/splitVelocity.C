@@ -412,6 +412,8 @@ Foam::splitVelocity::splitVelocity
     }
 
     char line[512];
+    check(vpm_components(vpm_, line, sizeof(line)), "components");
+    components_ = line;
     check(vpm_describe(vpm_, line, sizeof(line)), "describe");
     Info<< "splitVelocity: " << line << nl
         << "    U is the total velocity u = Utilde + Uhat;"
@@ -638,7 +640,7 @@ void Foam::splitVelocity::report() const
         << " (advance " << phaseTime_[0] << " of which sampling " << phaseTime_[3]
         << ", cells+faces " << phaseTime_[1]
         << ", face sources " << phaseTime_[2] << "; total " << totalLibraryTime_ << " s)"
-        << endl;
+        << nl << "    active: " << components_.c_str() << endl;
 }
 
 

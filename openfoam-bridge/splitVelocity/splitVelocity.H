@@ -39,6 +39,7 @@ SourceFiles
 #include "fvCFD.H"
 #include "clockTime.H"
 #include "meshSearch.H"
+#include <string>
 #include "vpm_bridge.h"
 
 namespace Foam
@@ -77,6 +78,9 @@ class splitVelocity
         //- Face force of the source, f . d |S_f| / (n . d) [m3/s2], the analogue of
         //  snGrad(p) |S_f|
         autoPtr<surfaceScalarField> faceForcePtr_;
+
+        //- The active components, for the log
+        std::string components_;
 
         //- Cell search for the particle sampler
         autoPtr<meshSearch> search_;

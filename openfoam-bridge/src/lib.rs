@@ -215,44 +215,58 @@ pub extern "C" fn vpm_destroy(solver: *mut VpmSolver) {
     }
 }
 
-/// A one-line description of the active components (particle count, σ, FMM tolerance,
-/// diffusion), written NUL-terminated into `buf` of `len` bytes (truncated if needed).
+/// The active components (FMM tolerance, diffusion, remeshing, free stream).
+fn components(c: &Coupler) -> String {
+    let cfg = c.config();
+    format!(
+        "FMM tol {:.1e}, PSE diffusion {}, remesh {}, free stream {}",
+        cfg.fmm.tol,
+        match c.diffusion() {
+            Some(d) => format!("on (nu {})", d.nu),
+            None => "off".into(),
+        },
+        if cfg.remesh.rotation > 0.0 { format!("every {} rad of rotation", cfg.remesh.rotation) } else { "off".into() },
+        cfg.free_stream.map_or("none".into(), |f| format!("({}, {})", f.u, f.v)),
+    )
+}
+
+/// Write `text` NUL-terminated into `buf` of `len` bytes (truncated if needed).
+fn copy_out(text: &str, buf: *mut c_char, len: usize) -> Outcome {
+    if buf.is_null() || len == 0 {
+        return Err(Failure::Arg("buffer is null or empty".into()));
+    }
+    let bytes = text.as_bytes();
+    let k = bytes.len().min(len - 1);
+    // SAFETY: `buf` has `len` writable bytes.
+    unsafe {
+        std::ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), k);
+        *buf.add(k) = 0;
+    }
+    Ok(())
+}
+
+/// A one-line description: particle count, σ, spacing and the active components, written
+/// NUL-terminated into `buf` of `len` bytes (truncated if needed).
 #[no_mangle]
 pub extern "C" fn vpm_describe(solver: *const VpmSolver, buf: *mut c_char, len: usize) -> c_int {
     guard("vpm_describe", || {
-        let s = arg(solver, "solver")?;
-        if buf.is_null() || len == 0 {
-            return Err(Failure::Arg("buffer is null or empty".into()));
-        }
-        let c = &s.coupler;
-        let p = c.particles();
+        let c = &arg(solver, "solver")?.coupler;
         let cfg = c.config();
         let text = format!(
-            "{} particles (sigma {} m, spacing {} m), FMM tol {:.1e}, PSE diffusion {}, remesh {}, free stream {}",
-            p.len(),
+            "{} particles (sigma {} m, spacing {} m), {}",
+            c.particles().len(),
             cfg.particles.sigma(),
             cfg.particles.spacing,
-            cfg.fmm.tol,
-            match c.diffusion() {
-                Some(d) => format!("on (nu {})", d.nu),
-                None => "off".into(),
-            },
-            if cfg.remesh.rotation > 0.0 {
-                format!("every {} rad of rotation", cfg.remesh.rotation)
-            } else {
-                "off".into()
-            },
-            cfg.free_stream.map_or("none".into(), |f| format!("({}, {})", f.u, f.v)),
+            components(c)
         );
-        let bytes = text.as_bytes();
-        let k = bytes.len().min(len - 1);
-        // SAFETY: `buf` has `len` writable bytes.
-        unsafe {
-            std::ptr::copy_nonoverlapping(bytes.as_ptr(), buf.cast::<u8>(), k);
-            *buf.add(k) = 0;
-        }
-        Ok(())
+        copy_out(&text, buf, len)
     })
+}
+
+/// The active components alone (for a per-step log line), as `vpm_describe`.
+#[no_mangle]
+pub extern "C" fn vpm_components(solver: *const VpmSolver, buf: *mut c_char, len: usize) -> c_int {
+    guard("vpm_components", || copy_out(&components(&arg(solver, "solver")?.coupler), buf, len))
 }
 
 /// Number of particles.
@@ -749,10 +763,11 @@ mod tests {
         0
     }
 
-    /// Particles carried past the "mesh" edge x = 0.5 by ũ = (1, 0) are removed and counted.
+    /// Particles carried past the "mesh" edge x = 0.5 by ũ = (1, 0) are removed and counted
+    /// (remeshing off, so that the count is the seeded one minus the removed).
     #[test]
     fn advance_moves_with_the_sampled_velocity_and_removes_leavers() {
-        let (h, _dir) = solver_from(VORTEX);
+        let (h, _dir) = solver_from(&format!("{VORTEX}[remesh]\nrotation = 0\n"));
         let mut n0 = 0;
         vpm_particle_count(h, &mut n0);
         for k in 0..20 {
