@@ -50,6 +50,12 @@ impl FmmParams {
     }
 }
 
+/// Targets beyond R/FAR_RATIO of a particle cloud of radius R take its single multipole
+/// (see [`evaluate_many`]). Closer than the tree's separation (0.45), so the far
+/// expansion carries more terms; the near disc, where the tree costs ~1 µs a target, is
+/// then (0.45/0.6)² = 0.56 times the area.
+pub const FAR_RATIO: f64 = 0.6;
+
 /// Evaluate with the FMM. Inputs are assumed validated by [`crate::induce`].
 pub fn evaluate(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOptions) -> Result<Evaluation> {
     let params = FmmParams::for_tolerance(opts.tol, opts.gradient, particles.sigma_max());
@@ -67,9 +73,9 @@ pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bo
 /// and its interaction lists, a good part of the cost, are built once. `params` must suit
 /// the most demanding set (the gradient order if any set wants the gradient).
 ///
-/// Targets far from the whole particle cloud (distance to its centre ≥ R/0.45 and ≥
-/// R + r_cut, R the cloud's radius; the separation [`ex::CONVERGENCE_RATIO`] that the order
-/// is chosen for) take one multipole expansion of all particles instead of the tree. That is
+/// Targets far from the whole particle cloud (distance to its centre ≥ R/[`FAR_RATIO`] and
+/// ≥ R + r_cut, R the cloud's radius) take one multipole expansion of all particles, with
+/// as many terms as their distance needs, instead of the tree. That is
 /// the common case of a coupled solver, a compact vortex on a large mesh: the tree over
 /// every mesh point cost ~0.25 µs a target, the single expansion a few ns.
 pub fn evaluate_many(
@@ -86,7 +92,7 @@ pub fn evaluate_many(
     let [x0, y0, x1, y1] = particles.bounding_box();
     let zc = C64::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
     let radius = (0..n).map(|i| (C64::new(particles.x[i], particles.y[i]) - zc).norm()).fold(0.0, f64::max);
-    let separation = (radius / ex::CONVERGENCE_RATIO).max(radius + params.r_cut);
+    let separation = (radius / FAR_RATIO).max(radius + params.r_cut);
     let far: Vec<bool> =
         (0..tx.len()).into_par_iter().map(|k| (C64::new(tx[k], ty[k]) - zc).norm() >= separation).collect();
     let n_far = far.iter().filter(|&&f| f).count();
@@ -97,35 +103,60 @@ pub fn evaluate_many(
     let near: Vec<usize> = (0..tx.len()).filter(|&k| !far[k]).collect();
     let (nx, ny): (Vec<f64>, Vec<f64>) = near.iter().map(|&k| (tx[k], ty[k])).unzip();
     let near_ev = evaluate_many_tree(particles, strengths, &nx, &ny, params);
-    let p = params.order;
-    // The tolerance the order was chosen for, at the separation ratio.
-    let tol_of_order = ex::CONVERGENCE_RATIO.powi(p as i32 - 2);
+    // Terms decay as (R/|z − z_c|)^k: the tolerance the tree's order p was chosen for,
+    // 0.45^(p − 2), takes p_far terms at the nearest far target (ratio FAR_RATIO) and k
+    // terms once the ratio is below that tolerance^(1/(k − 2)) (the 2 covers the
+    // gradient's extra factor k).
+    let tol_of_order = ex::CONVERGENCE_RATIO.powi(params.order as i32 - 2);
+    let p = (tol_of_order.ln() / FAR_RATIO.ln()).ceil() as usize + 2;
+    let ratio_for_terms: Vec<f64> =
+        (0..=p).map(|k| if k < 3 { 0.0 } else { tol_of_order.powf(1.0 / (k - 2) as f64) }).collect();
+    let multipoles: Vec<Vec<C64>> = strengths
+        .iter()
+        .map(|&(strength, _)| {
+            let mut m = vec![C64::new(0.0, 0.0); p];
+            ex::p2m(&particles.x, &particles.y, strength, zc.re, zc.im, radius, &mut m);
+            m
+        })
+        .collect();
+    // All strength sets at once per far target: one division and one term count for all.
+    let far_index: Vec<usize> = (0..tx.len()).filter(|&k| far[k]).collect();
+    let width = 6 * strengths.len();
+    let mut far_vals = vec![0.0; far_index.len() * width];
+    far_vals.par_chunks_mut(width).zip(far_index.par_iter()).for_each(|(o, &k)| {
+        let z = C64::new(tx[k], ty[k]);
+        let ratio = radius / (z - zc).norm();
+        let terms = (3..=p).find(|&t| ratio <= ratio_for_terms[t]).unwrap_or(p);
+        for (s, (m, &(_, gradient))) in multipoles.iter().zip(strengths).enumerate() {
+            let (w, dw) = ex::m2p(&m[..terms], zc, radius, z, gradient);
+            // As in the leaf pass: w = u − iv, dw/dz = ∂u/∂x − i ∂v/∂x (irrotational here).
+            o[6 * s..6 * s + 6].copy_from_slice(&[w.re, -w.im, dw.re, -dw.im, -dw.im, -dw.re]);
+        }
+    });
     strengths
         .iter()
         .zip(near_ev)
-        .map(|(&(strength, gradient), ne)| {
-            let mut m = vec![C64::new(0.0, 0.0); p];
-            ex::p2m(&particles.x, &particles.y, strength, zc.re, zc.im, radius, &mut m);
-            let nc = direct::components(gradient);
-            let mut vals = vec![0.0; tx.len() * nc];
-            vals.par_chunks_mut(nc).enumerate().filter(|(k, _)| far[*k]).for_each(|(k, o)| {
-                // Terms decay as (R/|z − z_c|)^k: far out a few meet the tolerance (the +2
-                // covers the gradient's extra factor k, as the order rule does).
-                let z = C64::new(tx[k], ty[k]);
-                let ratio = radius / (z - zc).norm();
-                let terms = ((tol_of_order.ln() / ratio.ln()).ceil() as usize + 2).clamp(1, p);
-                let (w, dw) = ex::m2p(&m[..terms], zc, radius, z, gradient);
-                // As in the leaf pass: w = u − iv, dw/dz = ∂u/∂x − i ∂v/∂x (irrotational here).
-                o[0] = w.re;
-                o[1] = -w.im;
-                if gradient {
-                    o[2] = dw.re;
-                    o[3] = -dw.im;
-                    o[4] = -dw.im;
-                    o[5] = -dw.re;
+        .enumerate()
+        .map(|(s, (&(_, gradient), ne))| {
+            let m = tx.len();
+            let mut induced = Induced {
+                u: vec![0.0; m],
+                v: vec![0.0; m],
+                gradient: gradient.then(|| crate::evaluate::Gradient {
+                    dudx: vec![0.0; m],
+                    dudy: vec![0.0; m],
+                    dvdx: vec![0.0; m],
+                    dvdy: vec![0.0; m],
+                }),
+            };
+            for (j, &k) in far_index.iter().enumerate() {
+                let o = &far_vals[j * width + 6 * s..j * width + 6 * s + 6];
+                induced.u[k] = o[0];
+                induced.v[k] = o[1];
+                if let Some(g) = induced.gradient.as_mut() {
+                    (g.dudx[k], g.dudy[k], g.dvdx[k], g.dvdy[k]) = (o[2], o[3], o[4], o[5]);
                 }
-            });
-            let mut induced = Induced::from_interleaved(&vals, gradient);
+            }
             for (j, &k) in near.iter().enumerate() {
                 induced.u[k] = ne.induced.u[j];
                 induced.v[k] = ne.induced.v[j];
