@@ -58,6 +58,30 @@ class ConvectedVortexShort(unittest.TestCase):
                                                         "vpmParticles.csv")))
 
 
+class Restart(unittest.TestCase):
+    def test_restart_reads_the_particles_and_keeps_the_vortex(self):
+        """Run to t = 0.5, restart from the written time to t = 1: the particles come from
+        0.5/uniform/vpmParticles.csv and the vortex is as good as without the restart."""
+        with ofcase.workdir("convected-vortex-restart") as tmp:
+            case = ofcase.copy_case(CASE, os.path.join(tmp, "convected-vortex"))
+            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.5", "--no-analyse",
+                       log="Allrun", timeout=300)
+            run = os.path.join(case, "runs", "vpm-h0.1")
+            self.assertTrue(os.path.isfile(os.path.join(run, "0.5", "uniform", "vpmParticles.csv")))
+            ofcase.set_entry(run, "system/controlDict", "startFrom", "latestTime")
+            ofcase.set_entry(run, "system/controlDict", "endTime", "1")
+            log = ofcase.run(run, "vpmPisoFoam", log="vpmPisoFoam.restart", timeout=300)
+            with open(log) as f:
+                text = f.read()
+            self.assertIn("particles read from", text)
+            self.assertTrue(os.path.isdir(os.path.join(run, "1")))
+            ofcase.run(case, sys.executable, os.path.join(case, "analyse"), run, "--out", case,
+                       "--no-plot", log="analyse")
+            rows = {float(r["t"]): r for r in results(case)}
+            self.assertLessEqual(float(rows[1.0]["l2_error"]), 0.03)
+            self.assertLessEqual(float(rows[1.0]["centre_error"]), 0.005)
+
+
 class BadInput(unittest.TestCase):
     def prepared(self, tmp):
         """The coarse case meshed and initialised by Allrun (stock, to t = 0.1), ready to run."""
