@@ -8,6 +8,10 @@
 //!
 //! This is the only module of the project with `unsafe`: raw pointers from C.
 
+// The exported functions take raw pointers from C and check them (null, lengths) before
+// use; marking them `unsafe fn` would change nothing for their C callers.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
 use rust_vpm::split_velocity::{PointSet, SegmentSet, Wants};
 use rust_vpm::{io, Coupler, CouplingConfig, ExternalVelocity, Particles, VpmError};
 use std::cell::RefCell;
@@ -502,11 +506,11 @@ pub extern "C" fn vpm_induce(
     })
 }
 
-fn point_set<'a>(s: &'a VpmSolver, id: usize) -> std::result::Result<&'a PointSet, Failure> {
+fn point_set(s: &VpmSolver, id: usize) -> std::result::Result<&PointSet, Failure> {
     s.point_sets.get(id).ok_or_else(|| Failure::Arg(format!("no point set {id} (there are {})", s.point_sets.len())))
 }
 
-fn segment_set<'a>(s: &'a VpmSolver, id: usize) -> std::result::Result<&'a SegmentSet, Failure> {
+fn segment_set(s: &VpmSolver, id: usize) -> std::result::Result<&SegmentSet, Failure> {
     s.segment_sets
         .get(id)
         .ok_or_else(|| Failure::Arg(format!("no segment set {id} (there are {})", s.segment_sets.len())))

@@ -21,6 +21,7 @@
 //! | [`config`] | scene configuration (TOML) | |
 //! | [`io`] | CSV / NumPy / VTK particle and point files | |
 //! | [`scene`] | initial vortices and pure-Lagrangian runs | |
+//! | [`seeding`] | seeding line, IDW, smooth strengths (building blocks) | Eqs. 26–33 |
 //! | [`coupling`] | particles of a coupled CFD solver: motion with ũ, removal | Eqs. 7, 8 |
 //! | [`split_velocity`] | split-velocity sources at mesh points and along face lines | Eqs. 14, 20–25 |
 
@@ -42,6 +43,7 @@ pub mod kernel;
 pub mod particles;
 pub mod remesh;
 pub mod scene;
+pub mod seeding;
 pub mod split_velocity;
 pub mod tree;
 pub mod vorticity;

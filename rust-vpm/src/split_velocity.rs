@@ -234,6 +234,9 @@ impl PointSet {
     }
 }
 
+/// û with ∇û, and (∂û/∂t, ∂v̂/∂t).
+type FieldAndDdt = (crate::Induced, (Vec<f64>, Vec<f64>));
+
 /// û with ∇û, and ∂û/∂t by the chain rule (module notes), at the targets: four strength
 /// sets of the same particles, Γ and Γu, Γv (with gradients) and Γ̇, on one FMM tree.
 fn field_and_chain_rule_ddt(
@@ -243,7 +246,7 @@ fn field_and_chain_rule_ddt(
     ty: &[f64],
     tol: f64,
     method: Method,
-) -> Result<(crate::Induced, (Vec<f64>, Vec<f64>))> {
+) -> Result<FieldAndDdt> {
     let n = particles.len();
     for (what, len) in [("particle u", r.u.len()), ("particle v", r.v.len()), ("particle dgamma", r.dgamma.len())] {
         if len != n {
@@ -519,7 +522,7 @@ mod tests {
             corners.windows(2).map(|w| (w[0], w[1])).chain([((0.02, 0.0), (0.3, 0.0))]).collect();
         let (mut ax, mut ay, mut bx, mut by, mut owner) = (vec![], vec![], vec![], vec![], vec![]);
         for (l, &((x0, y0), (x1, y1))) in lines.iter().enumerate() {
-            let pieces = (((x1 - x0) as f64).hypot(y1 - y0) / 0.02).ceil() as usize;
+            let pieces = ((x1 - x0).hypot(y1 - y0) / 0.02).ceil() as usize;
             for k in 0..pieces {
                 let (s0, s1) = (k as f64 / pieces as f64, (k + 1) as f64 / pieces as f64);
                 ax.push(x0 + s0 * (x1 - x0));

@@ -85,7 +85,8 @@ impl Neighbours {
             return nb;
         }
         let (fx, fy) = ((x1 - x0) / radius + 1.0, (y1 - y0) / radius + 1.0);
-        if !(fx * fy <= 4.0 * x.len() as f64 + 1024.0) {
+        let cells = fx * fy;
+        if !cells.is_finite() || cells > 4.0 * x.len() as f64 + 1024.0 {
             return nb;
         }
         let (nx, ny) = (fx as usize, fy as usize);
