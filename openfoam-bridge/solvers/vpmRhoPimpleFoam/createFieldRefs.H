@@ -1,0 +1,1 @@
+const volScalarField& psi = thermo.psi();
