@@ -95,7 +95,7 @@ impl Diffusion {
         }
         p.validate()?;
         let r_cut = self.cutoff_radius();
-        let tree = Neighbours::with_radius(&p.x, &p.y, r_cut);
+        let tree = Neighbours::new(&p.x, &p.y);
         let inv_eps2 = 1.0 / (self.epsilon * self.epsilon);
         // (ν/ε²) · V · 4/(π ε²): the common factor of every exchange term.
         let scale = self.nu * inv_eps2 * self.volume * 4.0 * std::f64::consts::FRAC_1_PI * inv_eps2;
@@ -106,8 +106,7 @@ impl Diffusion {
             for &j in near.iter() {
                 let j = j as usize;
                 let (dx, dy) = (xi - p.x[j], yi - p.y[j]);
-                // The branch-free exp of the kernels: a third of the cost of libm's here.
-                acc += (p.gamma[j] - gi) * crate::kernel::exp_neg(-(dx * dx + dy * dy) * inv_eps2);
+                acc += (p.gamma[j] - gi) * (-(dx * dx + dy * dy) * inv_eps2).exp();
             }
             *out = scale * acc;
         });

@@ -48,8 +48,6 @@ pub struct Wants {
 impl Wants {
     /// Everything the momentum source needs.
     pub const SOURCE: Wants = Wants { gradient: true, laplacian: true, vorticity: false };
-    /// Velocity only (face fluxes, cell values).
-    pub const VELOCITY: Wants = Wants { gradient: false, laplacian: false, vorticity: false };
 }
 
 /// How the particles change: dx_i/dt (m/s, Eq. 21) and dΓ_i/dt (m²/s², Eq. 8).

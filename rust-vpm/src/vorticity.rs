@@ -28,29 +28,10 @@ use rstar::RTree;
 /// 81×81 lattice. Lattices are exactly what scenes seed. rstar's bulk load splits by
 /// partitioning (select_nth), so equal coordinates and coincident points only make leaves of equal
 /// envelopes; the tests below cover an 81×81 lattice and 10,000 coincident points.
-///
-/// Built for a known query radius ([`Neighbours::with_radius`]), it also bins the points
-/// in a uniform grid of that cell size when the grid stays small (a compact cloud, the
-/// usual case) and answers from the 3×3 cells around the query: 4× faster than the tree on
-/// the 500-particle vortex of the convected-vortex scene, where neighbour searches were the
-/// largest single cost of a coupled step. Far-flung points keep the tree.
 pub(crate) struct Neighbours {
     tree: RTree<GeomWithData<[f64; 2], u32>>,
     /// Bounding box of the points (x_min, y_min, x_max, y_max).
     bbox: [f64; 4],
-    grid: Option<Grid>,
-}
-
-/// Points binned in square cells of side `cell`, row-major from the bounding box corner;
-/// cell c holds `index[start[c]..start[c + 1]]`, in increasing point index.
-struct Grid {
-    cell: f64,
-    nx: usize,
-    ny: usize,
-    start: Vec<u32>,
-    index: Vec<u32>,
-    x: Vec<f64>,
-    y: Vec<f64>,
 }
 
 impl Neighbours {
@@ -73,44 +54,7 @@ impl Neighbours {
             .fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&xi, &yi)| {
                 [b[0].min(xi), b[1].min(yi), b[2].max(xi), b[3].max(yi)]
             });
-        Neighbours { tree: RTree::bulk_load(points), bbox, grid: None }
-    }
-
-    /// [`Neighbours::new`], plus the grid for queries of radius ≤ `radius` if it has at most
-    /// 4 cells per point (and 1024 more).
-    pub(crate) fn with_radius(x: &[f64], y: &[f64], radius: f64) -> Self {
-        let mut nb = Self::new(x, y);
-        let [x0, y0, x1, y1] = nb.bbox;
-        if !(radius > 0.0 && radius.is_finite()) || x.is_empty() {
-            return nb;
-        }
-        let (fx, fy) = ((x1 - x0) / radius + 1.0, (y1 - y0) / radius + 1.0);
-        let cells = fx * fy;
-        if !cells.is_finite() || cells > 4.0 * x.len() as f64 + 1024.0 {
-            return nb;
-        }
-        let (nx, ny) = (fx as usize, fy as usize);
-        let cell_of = |xi: f64, yi: f64| {
-            let i = (((xi - x0) / radius) as usize).min(nx - 1);
-            let j = (((yi - y0) / radius) as usize).min(ny - 1);
-            j * nx + i
-        };
-        let mut start = vec![0u32; nx * ny + 1];
-        for (&xi, &yi) in x.iter().zip(y) {
-            start[cell_of(xi, yi) + 1] += 1;
-        }
-        for c in 0..nx * ny {
-            start[c + 1] += start[c];
-        }
-        let mut fill = start.clone();
-        let mut index = vec![0u32; x.len()];
-        for (k, (&xi, &yi)) in x.iter().zip(y).enumerate() {
-            let c = cell_of(xi, yi);
-            index[fill[c] as usize] = k as u32;
-            fill[c] += 1;
-        }
-        nb.grid = Some(Grid { cell: radius, nx, ny, start, index, x: x.to_vec(), y: y.to_vec() });
-        nb
+        Neighbours { tree: RTree::bulk_load(points), bbox }
     }
 
     /// Indices of the points strictly closer than `radius` to (qx, qy), written to `out`
@@ -123,25 +67,6 @@ impl Neighbours {
         let dx = (self.bbox[0] - qx).max(qx - self.bbox[2]).max(0.0);
         let dy = (self.bbox[1] - qy).max(qy - self.bbox[3]).max(0.0);
         if dx * dx + dy * dy >= r2 {
-            return;
-        }
-        if let Some(g) = self.grid.as_ref().filter(|g| radius <= g.cell) {
-            let fi = ((qx - self.bbox[0]) / g.cell).floor();
-            let fj = ((qy - self.bbox[1]) / g.cell).floor();
-            let (i0, i1) = ((fi - 1.0).max(0.0) as usize, ((fi + 1.0).max(0.0) as usize).min(g.nx - 1));
-            let (j0, j1) = ((fj - 1.0).max(0.0) as usize, ((fj + 1.0).max(0.0) as usize).min(g.ny - 1));
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    let c = j * g.nx + i;
-                    for &k in &g.index[g.start[c] as usize..g.start[c + 1] as usize] {
-                        let (ex, ey) = (qx - g.x[k as usize], qy - g.y[k as usize]);
-                        if ex * ex + ey * ey < r2 {
-                            out.push(k);
-                        }
-                    }
-                }
-            }
-            out.sort_unstable();
             return;
         }
         // rstar keeps points at squared distance ≤ r2; the sum is rounded the same way as
@@ -206,7 +131,7 @@ pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<V
     }
     let src = Sources::from_particles(p);
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, false);
-    let tree = Neighbours::with_radius(&p.x, &p.y, r_cut);
+    let tree = Neighbours::new(&p.x, &p.y);
     Ok((0..tx.len())
         .into_par_iter()
         .map_init(Vec::new, |near, i| {
@@ -234,7 +159,7 @@ pub fn laplacian_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<(
     }
     let src = Sources::from_particles(p);
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, true);
-    let tree = Neighbours::with_radius(&p.x, &p.y, r_cut);
+    let tree = Neighbours::new(&p.x, &p.y);
     let pairs: Vec<(f64, f64)> = (0..tx.len())
         .into_par_iter()
         .map_init(Vec::new, |near, i| {
@@ -345,17 +270,6 @@ mod tests {
         y.extend([-1e12, 7.0, 1e300]);
         let tree = Neighbours::new(&x, &y);
         let mut got = Vec::new();
-        // Without the outliers the grid is small enough to be used.
-        let n = 3600 + 50;
-        let grid = Neighbours::with_radius(&x[..n], &y[..n], 0.25);
-        assert!(grid.grid.is_some());
-        for (qx, qy) in [(1.0, 1.0), (0.05, 3.0), (-0.3, -0.3), (6.0, 6.0), (0.1, 0.3), (5.9, 0.0)] {
-            for rq in [0.25, 0.1, 0.1000001, 0.3] {
-                grid.within(qx, qy, rq, &mut got);
-                assert_eq!(got, brute_force(&x[..n], &y[..n], qx, qy, rq), "grid query ({qx}, {qy}) radius {rq}");
-            }
-        }
-        assert!(Neighbours::with_radius(&x, &y, 0.25).grid.is_none(), "outliers make the grid too big");
         let queries = [(1.0, 1.0), (0.05, 3.0), (-0.3, -0.3), (1e12, -1e12), (2.5, 1e300), (6.0, 6.0), (0.1, 0.3)];
         for (qx, qy) in queries {
             for rq in [0.25, 0.1, 0.1000001, 1e13] {
