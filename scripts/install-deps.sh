@@ -3,8 +3,10 @@
 # second run only checks. Usage: scripts/install-deps.sh [rust] [python] [post]
 #   rust    the Rust toolchain (cargo, rustc >= 1.85) and a C compiler
 #   python  python3 with venv and pip (for the benchmark's peer and post-processing)
-#   post    the project's post-processing environment <repo>/.venv (matplotlib, from PyPI);
-#           cases' Allrun scripts use .venv/bin/python for their analysis when it exists
+#   post    the project's post-processing environment <repo>/.venv (matplotlib, pyvista, meshio,
+#           from PyPI) and Debian's Mesa EGL for pyvista's off-screen rendering without an X
+#           display; cases' Allrun scripts use .venv/bin/python for their analysis and the
+#           report (scripts/report.py) when it exists
 set -euo pipefail
 
 want_rust=0; want_python=0; want_post=0
@@ -51,11 +53,33 @@ if [ $want_python -eq 1 ]; then
   python3 -c "import venv, ensurepip" 2>/dev/null || apt_install python3-venv python3-pip
 fi
 if [ $want_post -eq 1 ]; then
+  # Off-screen rendering with no X display: VTK's wheel loads libEGL at run time and Mesa's
+  # surfaceless EGL platform renders on the CPU (llvmpipe, from libgl1-mesa-dri). No Xvfb.
+  gl_missing=()
+  for p in libegl1 libegl-mesa0 libgl1-mesa-dri libgl1; do have_pkg "$p" || gl_missing+=("$p"); done
+  if [ ${#gl_missing[@]} -gt 0 ]; then
+    echo "install-deps: installing ${gl_missing[*]} (off-screen rendering)"
+    apt_install "${gl_missing[@]}"
+  fi
   venv="$(cd "$(dirname "$0")/.." && pwd)/.venv"
-  if ! "$venv/bin/python" -c "import matplotlib" 2>/dev/null; then
-    echo "install-deps: creating $venv with matplotlib"
-    python3 -m venv "$venv"
-    "$venv/bin/pip" install --quiet --disable-pip-version-check "matplotlib>=3.7,<4"
+  [ -x "$venv/bin/python" ] || { echo "install-deps: creating $venv"; python3 -m venv "$venv"; }
+  if ! "$venv/bin/python" -c "import matplotlib, pyvista, meshio" 2>/dev/null; then
+    echo "install-deps: installing matplotlib, pyvista, meshio into $venv"
+    "$venv/bin/pip" install --quiet --disable-pip-version-check \
+      "matplotlib>=3.7,<4" "pyvista>=0.49,<0.50" "meshio>=5.3,<6"
+    gl_missing+=(check)
+  fi
+  if [ ${#gl_missing[@]} -gt 0 ]; then
+    # something was installed: check that a picture renders off-screen
+    png=$(mktemp --suffix=.png)
+    if ! env -u DISPLAY VTK_DEFAULT_OPENGL_WINDOW=vtkEGLRenderWindow "$venv/bin/python" -c '
+import sys, pyvista as pv
+p = pv.Plotter(off_screen=True, window_size=(64, 64)); p.add_mesh(pv.Sphere())
+img = p.screenshot(sys.argv[1], return_img=True); assert img.std() > 0, "blank picture"' "$png"; then
+      rm -f "$png"; echo "install-deps: pyvista cannot render off-screen (EGL)" >&2; exit 1
+    fi
+    rm -f "$png"
+    echo "install-deps: off-screen rendering works"
   fi
 fi
 exit 0

@@ -5,7 +5,8 @@
 # failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh rust || exit 1
+# rust: the toolchain; post: the .venv (matplotlib, pyvista, meshio) the report tests use
+bash scripts/install-deps.sh rust post || exit 1
 [ -d "$HOME/.cargo/bin" ] && export PATH="$HOME/.cargo/bin:$PATH"
 rc=0
 cargo test --workspace --no-fail-fast || { echo "run-tests: cargo test failed" >&2; rc=1; }

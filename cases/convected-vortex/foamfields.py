@@ -132,10 +132,14 @@ def format_vector_list(vectors, fmt="%.10g"):
     return "%d\n(\n%s\n)\n" % (len(lines), "\n".join(lines)) if lines else "0\n(\n)\n"
 
 
-def replace_internal(path, vectors):
-    """Replace the internalField entry of a vector field file in place."""
+def replace_internal(path, values):
+    """Replace the internalField entry of a vector (tuples) or scalar field file in place."""
     text = read_text(path)
-    new = "internalField   nonuniform List<vector> \n" + format_vector_list(vectors) + ";"
+    if values and isinstance(values[0], (int, float)):
+        body = "%d\n(\n%s\n)\n" % (len(values), "\n".join("%.10g" % v for v in values))
+        new = "internalField   nonuniform List<scalar> \n" + body + ";"
+    else:
+        new = "internalField   nonuniform List<vector> \n" + format_vector_list(values) + ";"
     m = re.search(r"^internalField\b[^;]*;", text, re.M)
     if not m:
         raise FoamFileError(f"{path}: no internalField entry to replace")

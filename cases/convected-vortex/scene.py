@@ -31,11 +31,20 @@ DEFAULTS = dict(gamma=0.5, core_radius=0.1, x=0.0, y=0.0, u=1.0, v=0.0, nu=1e-4)
 
 
 def load(case):
-    """Scene parameters: nu from constant/transportProperties, the vortex and the
+    """Scene parameters: nu from constant/transportProperties (0 for an inviscid
+    compressible case with constant/thermophysicalProperties), the vortex and the
     free stream from constant/vpmProperties.toml (if tomllib exists, Python >= 3.11),
     else the defaults (which are the values in those files)."""
     p = dict(DEFAULTS)
     tp = os.path.join(case, "constant", "transportProperties")
+    thermo = os.path.join(case, "constant", "thermophysicalProperties")
+    if not os.path.isfile(tp) and os.path.isfile(thermo):
+        # A compressible scene (cases/compressible-vortex): the exact solution is the
+        # inviscid one, so mu must be 0
+        m = re.search(r"^\s*mu\s+([-+0-9.eE]+)\s*;", open(thermo).read(), re.M)
+        if not m or float(m.group(1)) != 0.0:
+            raise SystemExit(f"{thermo}: the exact compressible vortex is inviscid: set mu 0")
+        p["nu"] = 0.0
     if os.path.isfile(tp):
         m = re.search(r"^\s*nu\s+(?:\[[^\]]*\]\s*)?([-+0-9.eE]+)\s*;", open(tp).read(), re.M)
         if m:

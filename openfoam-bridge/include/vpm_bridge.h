@@ -85,6 +85,19 @@ int vpm_segment_set_sources(const VpmSolver* solver, size_t id, size_t n,
                             const double* u_tilde_a, const double* v_tilde_a,
                             const double* u_tilde_b, const double* v_tilde_b, double* out);
 
+/* Compressible and variable-viscosity solvers. The inviscid acceleration
+ * a = -s_m(u^)/rho = -(du^/dt + ((u~ + u^).grad) u^) (m/s2, Eq. 14) at the points of a set
+ * made with VPM_WANT_GRADIENT; and along segments, out[k] = integral of a . dl (m2/s2) and,
+ * if laplacian is not NULL, laplacian[k] = integral of Lap(u^) . dl (1/s), which the solver
+ * multiplies by its own face viscosity mu_eff. */
+int vpm_point_set_acceleration(const VpmSolver* solver, size_t id, size_t m,
+                               const double* u_tilde, const double* v_tilde,
+                               double* ax, double* ay);
+int vpm_segment_set_acceleration(const VpmSolver* solver, size_t id, size_t n,
+                                 const double* u_tilde_a, const double* v_tilde_a,
+                                 const double* u_tilde_b, const double* v_tilde_b,
+                                 double* out, double* laplacian);
+
 #ifdef __cplusplus
 }
 #endif

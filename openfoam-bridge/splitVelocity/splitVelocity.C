@@ -165,6 +165,20 @@ void Foam::splitVelocity::createSets()
         "cell and face centres"
     );
 
+    // Compressible: cell centres again, with grad u^ for the energy source's u~.s_m(u^)
+    if (rho_)
+    {
+        xy(mesh_.C().primitiveField(), x, y);
+        check
+        (
+            vpm_point_set_create
+            (
+                vpm_, x.size(), x.data(), y.data(), VPM_WANT_GRADIENT, &cellSet_
+            ),
+            "cell centres with the gradient"
+        );
+    }
+
     // Segments owner -> neighbour of internal faces, and owner -> face centre on
     // fixed-pressure patches (elsewhere the velocity condition fixes the flux)
     const labelUList& own = mesh_.owner();
@@ -222,8 +236,6 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
 {
     volVectorField& Uhat = *UhatPtr_;
     surfaceScalarField& phiHat = *phiHatPtr_;
-    surfaceScalarField& faceForce = *faceForcePtr_;
-    const volVectorField& Ut = *UtildePtr_;
 
     clockTime clock;
 
@@ -270,10 +282,22 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
         return;
     }
 
-    // The source integrated along every face segment, with u~ from t^n at the ends
+    // The particle field along every face segment (and, compressible, at cell centres
+    // with its gradient); the source then takes u~ from t^n
     clock.timeIncrement();
     check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
+    if (rho_)
+    {
+        check(vpm_point_set_update(vpm_, cellSet_, t), "cell centres with the gradient");
+    }
+    faceSources();
     phaseTime_[2] = clock.timeIncrement();
+}
+
+
+void Foam::splitVelocity::faceSources()
+{
+    const volVectorField& Ut = *UtildePtr_;
     const label nSeg = segmentFace_.size();
     std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
     const labelUList& own = mesh_.owner();
@@ -298,34 +322,86 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
         ub[s] = Ub.x();
         vb[s] = Ub.y();
     }
-    check
-    (
-        vpm_segment_set_sources
+    std::vector<double> laplacianIntegral(rho_ ? nSeg : 0);
+    if (rho_)
+    {
+        // The inviscid acceleration and Lap(u^) apart: rho and mu_eff vary
+        check
         (
-            vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
-            lineIntegral.data()
-        ),
-        "face sources"
-    );
+            vpm_segment_set_acceleration
+            (
+                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
+                lineIntegral.data(), laplacianIntegral.data()
+            ),
+            "face sources"
+        );
+
+        const label nCells = mesh_.nCells();
+        std::vector<double> uc(nCells), vc(nCells), ax(nCells), ay(nCells);
+        forAll(Ut, celli)
+        {
+            uc[celli] = Ut[celli].x();
+            vc[celli] = Ut[celli].y();
+        }
+        check
+        (
+            vpm_point_set_acceleration
+            (
+                vpm_, cellSet_, nCells, uc.data(), vc.data(), ax.data(), ay.data()
+            ),
+            "cell acceleration"
+        );
+        volVectorField::Internal& a = *accelerationPtr_;
+        forAll(a, celli)
+        {
+            a[celli] = vector(ax[celli], ay[celli], 0);
+        }
+    }
+    else
+    {
+        check
+        (
+            vpm_segment_set_sources
+            (
+                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
+                lineIntegral.data()
+            ),
+            "face sources"
+        );
+    }
 
     // Face force = (integral of f along the segment) x deltaCoeff x |S_f|: what
     // snGrad(p)|S_f| is for p, with the coefficients the pressure Laplacian uses
-    faceForce = dimensionedScalar(faceForce.dimensions(), Zero);
+    toFaces(lineIntegral, *faceForcePtr_);
+    if (rho_)
+    {
+        toFaces(laplacianIntegral, *faceLaplacianPtr_);
+    }
+}
+
+
+void Foam::splitVelocity::toFaces
+(
+    const std::vector<double>& lineIntegral,
+    surfaceScalarField& faceValue
+) const
+{
+    faceValue = dimensionedScalar(faceValue.dimensions(), Zero);
     const surfaceScalarField& magSf = mesh_.magSf();
     const surfaceScalarField& nonOrthDeltaCoeffs = mesh_.nonOrthDeltaCoeffs();
-    for (label s = 0; s < nSeg; ++s)
+    forAll(segmentFace_, s)
     {
         const label patchi = segmentPatch_[s];
         const label facei = segmentFace_[s];
         if (patchi < 0)
         {
-            faceForce[facei] =
+            faceValue[facei] =
                 lineIntegral[s]*nonOrthDeltaCoeffs[facei]*magSf[facei];
         }
         else
         {
             const fvPatch& fp = mesh_.boundary()[patchi];
-            faceForce.boundaryFieldRef()[patchi][facei] =
+            faceValue.boundaryFieldRef()[patchi][facei] =
                 lineIntegral[s]*fp.deltaCoeffs()[facei]*fp.magSf()[facei];
         }
     }
@@ -350,15 +426,18 @@ Foam::splitVelocity::splitVelocity
     volVectorField& U,
     const volScalarField& p,
     const surfaceScalarField& phi,
-    scalar nu
+    scalar nu,
+    const volScalarField* rho
 )
 :
     mesh_(U.mesh()),
     U_(U),
     p_(p),
     nu_(nu),
+    rho_(rho),
     vpm_(nullptr),
     centreSet_(0),
+    cellSet_(0),
     segmentSet_(0),
     stepLibraryTime_(0),
     totalLibraryTime_(0),
@@ -452,7 +531,7 @@ Foam::splitVelocity::splitVelocity
         (
             IOobject("phiHat", runTime.timeName(), mesh_),
             mesh_,
-            dimensionedScalar(phi.dimensions(), Zero)
+            dimensionedScalar(dimVolume/dimTime, Zero)
         )
     );
     faceForcePtr_.reset
@@ -461,9 +540,31 @@ Foam::splitVelocity::splitVelocity
         (
             IOobject("faceForce", runTime.timeName(), mesh_),
             mesh_,
-            dimensionedScalar(phi.dimensions()/dimTime, Zero)
+            dimensionedScalar(dimVolume/dimTime/dimTime, Zero)
         )
     );
+    if (rho_)
+    {
+        faceLaplacianPtr_.reset
+        (
+            new surfaceScalarField
+            (
+                IOobject("faceLaplacian", runTime.timeName(), mesh_),
+                mesh_,
+                dimensionedScalar(dimVelocity, Zero)
+            )
+        );
+        faceLaplacianPtr_->setOriented();
+        accelerationPtr_.reset
+        (
+            new volVectorField::Internal
+            (
+                IOobject("vpmAcceleration", runTime.timeName(), mesh_),
+                mesh_,
+                dimensionedVector(dimAcceleration, Zero)
+            )
+        );
+    }
 
     search_.reset(new meshSearch(mesh_, polyMesh::FACE_PLANES));
 
@@ -480,12 +581,13 @@ Foam::splitVelocity::splitVelocity
     constrainUtilde();
     Ut.correctBoundaryConditions();
 
+    // phi~: the volume flux, or (compressible) the mass flux rho_f u~_f.S_f
     phiTildePtr_.reset
     (
         new surfaceScalarField
         (
             IOobject("phiTilde", runTime.timeName(), mesh_),
-            fvc::flux(Ut)
+            rho_ ? fvc::interpolate(*rho_)*fvc::flux(Ut) : fvc::flux(Ut)
         )
     );
     constrainFlux(*phiTildePtr_);
@@ -516,12 +618,30 @@ void Foam::splitVelocity::correct()
 
     // Particles move with u^_p + u~^n (Eq. 7)
     {
+        // Compressible: the particles take u~ from the mass flux that carries the mesh's
+        // density, reconstruct(phi~/rho_f), not the cell-centred u~. On a core one or two
+        // cells wide the two differ by a radial pattern (the cell-centred u~ converged at
+        // 1% of the core's rotation rate), which shrank the particle core by 10% over 50
+        // core radii (docs/coupling.md, "Which u~ moves the particles")
+        tmp<volVectorField> tUtParticles(*UtildePtr_);
+        if (rho_)
+        {
+            tUtParticles = tmp<volVectorField>
+            (
+                new volVectorField("UtildeParticles", *UtildePtr_)
+            );
+            tUtParticles.ref().primitiveFieldRef() = fvc::reconstruct
+            (
+                *phiTildePtr_/fvc::interpolate(*rho_)
+            )().primitiveField();
+        }
+        const volVectorField& UtParticles = tUtParticles();
         meshSampler sampler
         {
             mesh_,
             search_(),
-            *UtildePtr_,
-            fvc::grad(*UtildePtr_),
+            UtParticles,
+            fvc::grad(UtParticles),
             average(mesh_.C().primitiveField()).z(),
             0
         };
@@ -565,7 +685,65 @@ void Foam::splitVelocity::constrainFlux(surfaceScalarField& phiHbyA) const
     for (const label patchi : slipPatches_)
     {
         phiHbyA.boundaryFieldRef()[patchi] = -phiHat().boundaryField()[patchi];
+        if (rho_)
+        {
+            phiHbyA.boundaryFieldRef()[patchi] *= rho_->boundaryField()[patchi];
+        }
     }
+}
+
+
+void Foam::splitVelocity::updateSources()
+{
+    if (!active())
+    {
+        return;
+    }
+    clockTime clock;
+    faceSources();
+    const scalar t = clock.elapsedTime();
+    phaseTime_[2] += t;
+    stepLibraryTime_ += t;
+    totalLibraryTime_ += t;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
+(
+    const surfaceScalarField& rhof,
+    const volScalarField& muEff
+) const
+{
+    return rhof*faceForce() + fvc::interpolate(muEff)*faceLaplacianPtr_();
+}
+
+
+void Foam::splitVelocity::addHatFlux
+(
+    surfaceScalarField& phiHbyA,
+    const surfaceScalarField& rhof
+) const
+{
+    phiHbyA += rhof*phiHat();
+    for (const label patchi : slipPatches_)
+    {
+        phiHbyA.boundaryFieldRef()[patchi] = Zero;
+    }
+}
+
+
+Foam::tmp<Foam::volScalarField::Internal> Foam::splitVelocity::energySource
+(
+    const volScalarField& p,
+    const volVectorField& divTau
+) const
+{
+    const volVectorField::Internal& Uhat = UhatPtr_();
+    const volVectorField::Internal& Ut = UtildePtr_();
+    return
+        (Uhat & fvc::grad(p)().internalField())
+      + rho_->internalField()*(Ut & accelerationPtr_())
+      - (Uhat & divTau.internalField());
 }
 
 

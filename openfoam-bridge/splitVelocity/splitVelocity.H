@@ -25,6 +25,14 @@ Description
       vanishes, zero-gradient stays zero-gradient in u~. The face force is zero on faces
       whose flux the velocity condition fixes (all but fixed-pressure patches).
 
+    Compressible solvers (constructed with rho; Eqs. 13-15, docs/coupling.md): phi~ is the
+    mass flux rho_f u~_f.S_f, the hat flux rho_f phi^ and the face force
+    rho_f a + mu_f Lap(u^) (a = -s_m/rho, inviscid, from the particles; Lap(u^) integrated
+    separately so a variable mu_eff multiplies it) join phiHbyA, so the transonic phid
+    carries them too; the energy equation gets the source u^.grad(p) + rho u~.a
+    - u^.div(tau) of the split form; and the sources are re-evaluated with the latest u~
+    at every outer corrector (updateSources).
+
     Without constant/vpmProperties.toml the object is inactive and the solver is the
     stock one.
 
@@ -40,6 +48,7 @@ SourceFiles
 #include "clockTime.H"
 #include "meshSearch.H"
 #include <string>
+#include <vector>
 #include "vpm_bridge.h"
 
 namespace Foam
@@ -57,8 +66,12 @@ class splitVelocity
         //- Pressure, to know which patches fix it
         const volScalarField& p_;
 
-        //- Laminar kinematic viscosity [m2/s]
+        //- Laminar kinematic viscosity [m2/s], for the particles' diffusion (and the
+        //  incompressible source)
         scalar nu_;
+
+        //- Density, for compressible solvers (null for incompressible ones)
+        const volScalarField* rho_;
 
         //- The particle solver, null when inactive
         VpmSolver* vpm_;
@@ -79,14 +92,23 @@ class splitVelocity
         //  snGrad(p) |S_f|
         autoPtr<surfaceScalarField> faceForcePtr_;
 
+        //- Compressible: integral of Lap(u^).dl x deltaCoeff x |S_f| [m2/s], which the
+        //  face mu_eff multiplies
+        autoPtr<surfaceScalarField> faceLaplacianPtr_;
+
+        //- Compressible: the inviscid acceleration a = -s_m(u^)/rho at cell centres
+        //  [m/s2], for the energy source
+        autoPtr<volVectorField::Internal> accelerationPtr_;
+
         //- The active components, for the log
         std::string components_;
 
         //- Cell search for the particle sampler
         autoPtr<meshSearch> search_;
 
-        //- Library point and segment sets
+        //- Library point and segment sets (cellSet_: compressible, with the gradient)
         size_t centreSet_;
+        size_t cellSet_;
         size_t segmentSet_;
 
         //- Faces of the segment set: internal faces, then (patch, face) of fixed-p patches
@@ -123,6 +145,17 @@ class splitVelocity
         //  the previous level
         void evaluate(scalar t, bool withSource);
 
+        //- The face force (and, compressible, the face Laplacian and the cell
+        //  acceleration) from the latest particle evaluation and the current u~
+        void faceSources();
+
+        //- Line integrals along the segments -> face values x deltaCoeff x |S_f|
+        void toFaces
+        (
+            const std::vector<double>& lineIntegral,
+            surfaceScalarField& faceValue
+        ) const;
+
         //- u~_b = u_b - u^_b on fixed-value patches
         void constrainUtilde();
 
@@ -134,8 +167,16 @@ public:
 
     // Constructors
 
-        //- Read constant/vpmProperties.toml if present; inactive otherwise
-        splitVelocity(volVectorField& U, const volScalarField& p, const surfaceScalarField& phi, scalar nu);
+        //- Read constant/vpmProperties.toml if present; inactive otherwise. With rho,
+        //  the compressible form: phi is then the mass flux.
+        splitVelocity
+        (
+            volVectorField& U,
+            const volScalarField& p,
+            const surfaceScalarField& phi,
+            scalar nu,
+            const volScalarField* rho = nullptr
+        );
 
         ~splitVelocity();
 
@@ -177,6 +218,31 @@ public:
 
         //- The face force times rAUf, the term that joins phiHbyA
         tmp<surfaceScalarField> phiForce(const volScalarField& rAU) const;
+
+        //- Compressible, within an outer corrector: the sources again with the latest
+        //  u~ (the particle field is evaluated once a step, in correct())
+        void updateSources();
+
+        //- Compressible: the momentum face force rho_f a.d|S_f|/(n.d) + mu_f Lap(u^)...
+        //  [kg m/s2], the analogue of snGrad(p)*magSf
+        tmp<surfaceScalarField> momentumFaceForce
+        (
+            const surfaceScalarField& rhof,
+            const volScalarField& muEff
+        ) const;
+
+        //- Compressible: phiHbyA += rho_f phi^, and no total flux through slip and
+        //  symmetry patches
+        void addHatFlux(surfaceScalarField& phiHbyA, const surfaceScalarField& rhof) const;
+
+        //- Compressible: the energy source of the split form per unit volume [W/m3],
+        //  u^.grad(p) + rho u~.a - u^.divTau (docs/coupling.md), which joins the right
+        //  of the he equation
+        tmp<volScalarField::Internal> energySource
+        (
+            const volScalarField& p,
+            const volVectorField& divTau
+        ) const;
 
         //- The face force, the analogue of snGrad(p)*magSf [m3/s2]
         const surfaceScalarField& faceForce() const

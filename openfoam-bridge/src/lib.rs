@@ -682,6 +682,62 @@ pub extern "C" fn vpm_segment_set_sources(
     })
 }
 
+/// The inviscid acceleration a = −s_m(û)/ρ = −(∂û/∂t + ((ũ + û)·∇)û) (m/s², Eq. 14) at the
+/// points of set `id` (created with VPM_WANT_GRADIENT, updated after a `vpm_advance`), with
+/// ũ (m/s) at the points. A compressible solver multiplies it by its own ρ (Eq. 14) and uses
+/// it in the energy source ũ·s_m(û) (Eq. 15).
+#[no_mangle]
+pub extern "C" fn vpm_point_set_acceleration(
+    solver: *const VpmSolver,
+    id: usize,
+    m: usize,
+    u_tilde: *const f64,
+    v_tilde: *const f64,
+    ax: *mut f64,
+    ay: *mut f64,
+) -> c_int {
+    guard("vpm_point_set_acceleration", || {
+        let set = point_set(arg(solver, "solver")?, id)?;
+        Ok(set.momentum_source(
+            0.0,
+            slice(u_tilde, m, "u_tilde")?,
+            slice(v_tilde, m, "v_tilde")?,
+            slice_mut(ax, m, "ax")?,
+            slice_mut(ay, m, "ay")?,
+        )?)
+    })
+}
+
+/// ∫_a^b a·dl (m²/s²) along every segment of set `id`, a the inviscid acceleration of
+/// `vpm_point_set_acceleration`, and, if `laplacian` is not null, ∫_a^b ∇²û·dl (1/s) for
+/// the viscous part μ∇²û that a solver with variable viscosity multiplies by its own face μ.
+#[no_mangle]
+pub extern "C" fn vpm_segment_set_acceleration(
+    solver: *const VpmSolver,
+    id: usize,
+    n: usize,
+    u_tilde_a: *const f64,
+    v_tilde_a: *const f64,
+    u_tilde_b: *const f64,
+    v_tilde_b: *const f64,
+    out: *mut f64,
+    laplacian: *mut f64,
+) -> c_int {
+    guard("vpm_segment_set_acceleration", || {
+        let set = segment_set(arg(solver, "solver")?, id)?;
+        set.line_integrals(
+            0.0,
+            [slice(u_tilde_a, n, "u_tilde_a")?, slice(v_tilde_a, n, "v_tilde_a")?],
+            [slice(u_tilde_b, n, "u_tilde_b")?, slice(v_tilde_b, n, "v_tilde_b")?],
+            slice_mut(out, n, "out")?,
+        )?;
+        if !laplacian.is_null() {
+            set.laplacian_integrals(slice_mut(laplacian, n, "laplacian")?)?;
+        }
+        Ok(())
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

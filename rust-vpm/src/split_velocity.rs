@@ -196,17 +196,6 @@ impl PointSet {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: n });
             }
         }
-        let (Some(g), Some((lx, ly)), Some((dudt, dvdt))) =
-            (self.gradient.as_ref(), self.laplacian.as_ref(), self.ddt.as_ref())
-        else {
-            return Err(VpmError::InvalidOption {
-                name: "point set",
-                value: format!("{:?}", self.wants),
-                reason: "the source needs ∇û, ∇²û and ∂û/∂t: build the set with Wants::SOURCE and update it with \
-                         the particle rates first"
-                    .into(),
-            });
-        };
         if !(nu.is_finite() && nu >= 0.0) {
             return Err(VpmError::InvalidOption {
                 name: "nu",
@@ -214,6 +203,15 @@ impl PointSet {
                 reason: "must be finite and >= 0".into(),
             });
         }
+        // ∇²û only matters with ν > 0: the inviscid acceleration needs ∇û and ∂û/∂t alone.
+        let laplacian = match (nu > 0.0, self.laplacian.as_ref()) {
+            (false, _) => None,
+            (true, Some(l)) => Some(l),
+            (true, None) => return Err(self.not_a_source_set("∇²û (with nu > 0)")),
+        };
+        let (Some(g), Some((dudt, dvdt))) = (self.gradient.as_ref(), self.ddt.as_ref()) else {
+            return Err(self.not_a_source_set("∇û and ∂û/∂t"));
+        };
         for i in 0..n {
             let (ut, vt) = (u_tilde[i], v_tilde[i]);
             if !(ut.is_finite() && vt.is_finite()) {
@@ -225,10 +223,25 @@ impl PointSet {
             }
             // Convecting velocity ũ + û (Eq. 14).
             let (cu, cv) = (ut + self.u[i], vt + self.v[i]);
-            fx[i] = -(dudt[i] + cu * g.dudx[i] + cv * g.dudy[i]) + nu * lx[i];
-            fy[i] = -(dvdt[i] + cu * g.dvdx[i] + cv * g.dvdy[i]) + nu * ly[i];
+            fx[i] = -(dudt[i] + cu * g.dudx[i] + cv * g.dudy[i]);
+            fy[i] = -(dvdt[i] + cu * g.dvdx[i] + cv * g.dvdy[i]);
+            if let Some((lx, ly)) = laplacian {
+                fx[i] += nu * lx[i];
+                fy[i] += nu * ly[i];
+            }
         }
         Ok(())
+    }
+
+    fn not_a_source_set(&self, needs: &str) -> VpmError {
+        VpmError::InvalidOption {
+            name: "point set",
+            value: format!("{:?}", self.wants),
+            reason: format!(
+                "the source needs {needs}: build the set with the gradient (and the Laplacian for nu > 0) and \
+                 update it with the particle rates first"
+            ),
+        }
     }
 }
 
@@ -360,6 +373,33 @@ impl SegmentSet {
         self.first[n] = gx.len();
         self.points = PointSet::new(gx, gy, Wants::SOURCE)?;
         self.points.update(particles, rates, tol, method, time)
+    }
+
+    /// ∫_a^b ∇²û·dl (1/s) along every segment, by the rule of [`SegmentSet::line_integrals`]:
+    /// the viscous part of the source per unit viscosity, for solvers whose viscosity varies
+    /// in space (compressible, turbulent) and multiply it by their own face value.
+    pub fn laplacian_integrals(&self, out: &mut [f64]) -> Result<()> {
+        let n = self.len();
+        if out.len() != n {
+            return Err(VpmError::LengthMismatch { what: "laplacian integrals", got: out.len(), expected: n });
+        }
+        let Some((lx, ly)) = self.points.laplacian() else {
+            return Err(self.points.not_a_source_set("∇²û"));
+        };
+        if lx.len() != self.first[n] {
+            return Err(VpmError::InvalidOption {
+                name: "segment set",
+                value: format!("{} points", lx.len()),
+                reason: "line integrals need an update first".into(),
+            });
+        }
+        for (k, o) in out.iter_mut().enumerate() {
+            let (dx, dy) = (self.bx[k] - self.ax[k], self.by[k] - self.ay[k]);
+            let w = self.rule(k).1;
+            let j = self.first[k];
+            *o = (0..w.len()).map(|s| w[s] * (lx[j + s] * dx + ly[j + s] * dy)).sum();
+        }
+        Ok(())
     }
 
     /// ∫_a^b f·dl (m²/s²) along every segment, f the momentum source of
@@ -494,6 +534,60 @@ mod tests {
                 dvdt[k]
             );
         }
+    }
+
+    /// ∇²û = −∇×(ω ẑ) = (−∂ω/∂y, ∂ω/∂x) for the Biot–Savart field of a Gaussian blob, so
+    /// along a vertical segment ∫∇²û·dl = ∫∂ω/∂x dy; and the viscous part of the line integral is
+    /// ν times it.
+    #[test]
+    fn laplacian_integrals_are_the_viscous_part_of_the_source() {
+        let (gamma, sigma) = (0.5, 0.05);
+        let p = vortex_at(0.0, 0.0, gamma, sigma);
+        let (x0, ya, yb) = (0.03, -0.02, 0.025);
+        let mut set = SegmentSet::new(vec![x0, 0.0], vec![ya, 0.01], vec![x0, 0.04], vec![yb, 0.03]).unwrap();
+        let rates = ParticleRates { u: &[0.0], v: &[0.0], dgamma: &[0.0] };
+        set.update(&p, Some(rates), 1e-14, Method::Direct, 0.0).unwrap();
+        let mut lap = [0.0; 2];
+        set.laplacian_integrals(&mut lap).unwrap();
+        let omega = |x: f64, y: f64| {
+            gamma / (2.0 * PI * sigma * sigma) * (-(x * x + y * y) / (2.0 * sigma * sigma)).exp()
+        };
+        let n = 20_000;
+        let dy = (yb - ya) / n as f64;
+        let exact: f64 = (0..n)
+            .map(|k| {
+                let y = ya + (k as f64 + 0.5) * dy;
+                -x0 / (sigma * sigma) * omega(x0, y) * dy
+            })
+            .sum();
+        assert!((lap[0] - exact).abs() < 1e-4 * exact.abs(), "{} vs {exact}", lap[0]);
+        let nu = 2e-3;
+        let zero = [0.0; 2];
+        let (mut inviscid, mut viscous) = ([0.0; 2], [0.0; 2]);
+        set.line_integrals(0.0, [&zero, &zero], [&zero, &zero], &mut inviscid).unwrap();
+        set.line_integrals(nu, [&zero, &zero], [&zero, &zero], &mut viscous).unwrap();
+        for k in 0..2 {
+            let expected = inviscid[k] + nu * lap[k];
+            assert!((viscous[k] - expected).abs() < 1e-12 * expected.abs().max(1e-3), "segment {k}");
+        }
+    }
+
+    /// An inviscid source needs no Laplacian; a viscous one says it is missing.
+    #[test]
+    fn the_inviscid_source_needs_only_the_gradient() {
+        let p = vortex_at(0.0, 0.0, 0.5, 0.05);
+        let rates = ParticleRates { u: &[0.0], v: &[0.0], dgamma: &[0.0] };
+        let wants = Wants { gradient: true, laplacian: false, vorticity: false };
+        let mut set = PointSet::new(vec![0.1], vec![0.0], wants).unwrap();
+        set.update(&p, Some(rates), 1e-12, Method::Direct, 0.0).unwrap();
+        let (mut fx, mut fy) = ([0.0], [0.0]);
+        set.momentum_source(0.0, &[0.0], &[0.0], &mut fx, &mut fy).unwrap();
+        // Particles at rest: f = −(û·∇)û = u_θ²/r outwards, what −∇p̂ balances.
+        let (u, v) = set.u_hat();
+        let u_theta2 = u[0] * u[0] + v[0] * v[0];
+        assert!((fx[0] - u_theta2 / 0.1).abs() < 1e-10 * fx[0] && fy[0].abs() < 1e-10, "{fx:?} {fy:?}");
+        let e = set.momentum_source(1e-3, &[0.0], &[0.0], &mut fx, &mut fy).unwrap_err().to_string();
+        assert!(e.contains("Laplacian") || e.contains("∇²û"), "{e}");
     }
 
     #[test]

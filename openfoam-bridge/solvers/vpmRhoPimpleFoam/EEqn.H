@@ -20,6 +20,13 @@
         fvOptions(rho, he)
     );
 
+    // Split velocity: the energy source of the split form, with the kinetic energy
+    // K of Utilde (docs/coupling.md)
+    if (vpm.active())
+    {
+        EEqn -= vpm.energySource(p, -fvc::div(turbulence->devRhoReff()));
+    }
+
     EEqn.relax();
 
     fvOptions.constrain(EEqn);

@@ -1,14 +1,16 @@
 // Solve the Momentum equation
 
-MRF.correctBoundaryVelocity(U);
+// Split velocity: Ut is Utilde (convected by the total mass flux phi) or U itself
+
+MRF.correctBoundaryVelocity(Ut);
 
 tmp<fvVectorMatrix> tUEqn
 (
-    fvm::ddt(rho, U) + fvm::div(phi, U)
-  + MRF.DDt(rho, U)
-  + turbulence->divDevRhoReff(U)
+    fvm::ddt(rho, Ut) + fvm::div(phi, Ut)
+  + MRF.DDt(rho, Ut)
+  + turbulence->divDevRhoReff(Ut)
  ==
-    fvOptions(rho, U)
+    fvOptions(rho, Ut)
 );
 fvVectorMatrix& UEqn = tUEqn.ref();
 
@@ -16,10 +18,29 @@ UEqn.relax();
 
 fvOptions.constrain(UEqn);
 
+// Split velocity: the particle source rho a + mu_eff Lap(Uhat) as a face force
+// beside snGrad(p), as buoyancy
+tmp<surfaceScalarField> vpmForce;
+if (vpm.active())
+{
+    vpmForce = vpm.momentumFaceForce(fvc::interpolate(rho), turbulence->muEff());
+}
+
 if (pimple.momentumPredictor())
 {
-    solve(UEqn == -fvc::grad(p));
+    if (vpm.active())
+    {
+        solve
+        (
+            UEqn
+         == fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
+        );
+    }
+    else
+    {
+        solve(UEqn == -fvc::grad(p));
+    }
 
-    fvOptions.correct(U);
-    K = 0.5*magSqr(U);
+    fvOptions.correct(Ut);
+    K = 0.5*magSqr(Ut);
 }

@@ -66,3 +66,23 @@ const dimensionedScalar rhoMax("rhoMax", dimDensity, GREAT, pimple.dict());
 const dimensionedScalar rhoMin("rhoMin", dimDensity, Zero, pimple.dict());
 
 #include "createFvOptions.H"
+
+// Split velocity: u = Utilde + Uhat, Uhat from the vortex particles of
+// constant/vpmProperties.toml. Without that file (or without particles) it is
+// inactive: the stock solver.
+splitVelocity vpm
+(
+    U, p, phi, gMax((thermo.mu()/rho)().primitiveField()), &rho
+);
+if (vpm.active())
+{
+    if (LTS || mesh.dynamic())
+    {
+        FatalErrorInFunction
+            << "the split-velocity method needs a static mesh and real time"
+            << " stepping (no LTS)" << exit(FatalError);
+    }
+    // phi is the total mass flux; K the kinetic energy of Utilde (split energy form)
+    phi = vpm.phiTilde() + fvc::interpolate(rho)*vpm.phiHat();
+    K = 0.5*magSqr(vpm.Utilde());
+}

@@ -9,7 +9,7 @@ const volScalarField psip0(psi*p);
 
 volScalarField rAU(1.0/UEqn.A());
 surfaceScalarField rhorAUf("rhorAUf", fvc::interpolate(rho*rAU));
-volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
+volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), Ut, p));
 
 if (pimple.nCorrPISO() <= 1)
 {
@@ -20,8 +20,16 @@ surfaceScalarField phiHbyA
 (
     "phiHbyA",
     fvc::interpolate(rho)*fvc::flux(HbyA)
-  + MRF.zeroFilter(rhorAUf*fvc::ddtCorr(rho, U, phi, rhoUf))
+  + MRF.zeroFilter(rhorAUf*fvc::ddtCorr(rho, Ut, phiT, rhoUf))
 );
+
+// Split velocity: the hat mass flux rho_f phiHat and the face force join phiHbyA,
+// which is then the total mass flux (the transonic phid carries both)
+if (vpm.active())
+{
+    vpm.addHatFlux(phiHbyA, fvc::interpolate(rho));
+    phiHbyA += rhorAUf*vpmForce();
+}
 
 fvc::makeRelative(phiHbyA, rho, U);
 MRF.makeRelative(fvc::interpolate(rho), phiHbyA);
@@ -89,10 +97,24 @@ else
 // Explicitly relax pressure for momentum corrector
 p.relax();
 
-U = HbyA - rAU*fvc::grad(p);
-U.correctBoundaryConditions();
-fvOptions.correct(U);
-K = 0.5*magSqr(U);
+if (vpm.active())
+{
+    // Split velocity: Utilde from the face force and the pressure, then the tilde
+    // mass flux and u = Utilde + Uhat
+    Ut = HbyA + rAU*fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf());
+    Ut.correctBoundaryConditions();
+    fvOptions.correct(Ut);
+    phiT = phi - fvc::interpolate(rho)*vpm.phiHat();
+    vpm.correctU();
+    K = 0.5*magSqr(Ut);
+}
+else
+{
+    U = HbyA - rAU*fvc::grad(p);
+    U.correctBoundaryConditions();
+    fvOptions.correct(U);
+    K = 0.5*magSqr(U);
+}
 
 if (pressureControl.limit(p))
 {

@@ -9,7 +9,7 @@ const volScalarField psip0(psi*p);
 
 volScalarField rAU(1.0/UEqn.A());
 volScalarField rAtU(1.0/(1.0/rAU - UEqn.H1()));
-volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
+volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), Ut, p));
 
 if (pimple.nCorrPISO() <= 1)
 {
@@ -23,10 +23,18 @@ surfaceScalarField phiHbyA
         fvc::interpolate(rho)*fvc::flux(HbyA)
       + MRF.zeroFilter
         (
-            fvc::interpolate(rho*rAU)*fvc::ddtCorr(rho, U, phi, rhoUf)
+            fvc::interpolate(rho*rAU)*fvc::ddtCorr(rho, Ut, phiT, rhoUf)
         )
     )
 );
+
+// Split velocity: the hat mass flux rho_f phiHat and the face force join phiHbyA,
+// which is then the total mass flux (the transonic phid carries both)
+if (vpm.active())
+{
+    vpm.addHatFlux(phiHbyA, fvc::interpolate(rho));
+    phiHbyA += fvc::interpolate(rho*rAtU)*vpmForce();
+}
 
 fvc::makeRelative(phiHbyA, rho, U);
 MRF.makeRelative(fvc::interpolate(rho), phiHbyA);
@@ -105,10 +113,24 @@ else
 // Explicitly relax pressure for momentum corrector
 p.relax();
 
-U = HbyA - rAtU*fvc::grad(p);
-U.correctBoundaryConditions();
-fvOptions.correct(U);
-K = 0.5*magSqr(U);
+if (vpm.active())
+{
+    // Split velocity: Utilde from the face force and the pressure, then the tilde
+    // mass flux and u = Utilde + Uhat
+    Ut = HbyA + rAtU*fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf());
+    Ut.correctBoundaryConditions();
+    fvOptions.correct(Ut);
+    phiT = phi - fvc::interpolate(rho)*vpm.phiHat();
+    vpm.correctU();
+    K = 0.5*magSqr(Ut);
+}
+else
+{
+    U = HbyA - rAtU*fvc::grad(p);
+    U.correctBoundaryConditions();
+    fvOptions.correct(U);
+    K = 0.5*magSqr(U);
+}
 
 if (pressureControl.limit(p))
 {

@@ -52,6 +52,7 @@ Note
 #include "pressureControl.H"
 #include "CorrectPhi.H"
 #include "fvOptions.H"
+#include "splitVelocity.H"
 #include "localEulerDdtScheme.H"
 #include "fvcSmooth.H"
 
@@ -62,7 +63,8 @@ int main(int argc, char *argv[])
     argList::addNote
     (
         "Transient solver for compressible turbulent flow.\n"
-        "With optional mesh motion and mesh topology changes."
+        "With optional mesh motion and mesh topology changes;"
+        " with split-velocity vortex particles on static meshes."
     );
 
     #include "postProcess.H"
@@ -78,6 +80,11 @@ int main(int argc, char *argv[])
     #include "createRhoUfIfPresent.H"
 
     turbulence->validate();
+
+    // Split velocity: the finite-volume equations solve for Ut with mass flux phiT,
+    // which are Utilde and phiTilde when coupled, U and phi themselves otherwise
+    volVectorField& Ut = vpm.active() ? vpm.Utilde() : U;
+    surfaceScalarField& phiT = vpm.active() ? vpm.phiTilde() : phi;
 
     if (!LTS)
     {
@@ -123,6 +130,9 @@ int main(int argc, char *argv[])
 
         Info<< "Time = " << runTime.timeName() << nl << endl;
 
+        // Split velocity: advance the particles, then Uhat, phiHat and the sources
+        vpm.correct();
+
         // --- Pressure-velocity PIMPLE corrector loop
         while (pimple.loop())
         {
@@ -166,6 +176,12 @@ int main(int argc, char *argv[])
                 #include "rhoEqn.H"
             }
 
+            // Split velocity: the sources again with the latest Utilde
+            if (!pimple.firstIter())
+            {
+                vpm.updateSources();
+            }
+
             #include "UEqn.H"
             #include "EEqn.H"
 
@@ -190,7 +206,10 @@ int main(int argc, char *argv[])
 
         rho = thermo.rho();
 
+        vpm.report();
+
         runTime.write();
+        vpm.write();
 
         runTime.printExecutionTime(Info);
     }

@@ -1,0 +1,110 @@
+"""This scene's part of the project report (scripts/report.py; schema: docs/report.md).
+
+The variants and their measures come from this case's results.csv and balances.csv,
+written by ./analyse (which ./Allrun runs); when runs/ holds runs they do not cover, or that
+are newer, ./analyse is run again over all of runs/ into a temporary folder (stdlib only,
+seconds). The view and the run discovery are those of ../convected-vortex/report.py.
+"""
+
+import csv
+import importlib.machinery
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RUNS = os.path.join(HERE, "runs")
+_base = importlib.machinery.SourceFileLoader(
+    "convected_vortex_report", os.path.join(HERE, "..", "convected-vortex", "report.py")
+).load_module()
+
+TITLE = "Compressible convected vortex (M = 0.5)"
+DESCRIPTION = ("A homentropic Lamb-Oseen vortex (Γ = 3 U∞ r_c, r_c = 0.1 m, inviscid) carried at "
+               "M = 0.5 for 50 core radii through a slip-wall channel; stock rhoPimpleFoam on "
+               "uniform meshes of spacing h against vpmRhoPimpleFoam on the coarse one (h = r_c). "
+               "Measures over the cells within r < 1 m of the analytic centre "
+               "(`cases/compressible-vortex/README.md`).")
+MEASURES = [
+    dict(key="l2_error", label="L2 vorticity error", fmt="%.3f", better="lower"),
+    dict(key="peak_ratio", label="peak vorticity ratio", fmt="%.3f", better="one"),
+    dict(key="centre_error", label="centre error (m)", fmt="%.4f", better="lower"),
+    dict(key="tdip_ratio", label="core T dip ratio", fmt="%.3f", better="one"),
+    dict(key="mass_max", label="worst mass balance", fmt="%.1e", better="lower"),
+]
+PRIMARY = "l2_error"
+FIELD = "vorticity"
+FIELD_LABEL = "ω_z (1/s)"
+
+_notes = []
+
+
+def _analysed():
+    runs = {d: os.path.join(RUNS, d) for d in sorted(os.listdir(RUNS))} if os.path.isdir(RUNS) else {}
+    runs = {n: d for n, d in runs.items() if os.path.isfile(os.path.join(d, "wallTime"))}
+    res = os.path.join(HERE, "results.csv")
+    bal = os.path.join(HERE, "balances.csv")
+    rows = _base._read(res) if os.path.isfile(res) and os.path.isfile(bal) else []
+    have = {r["variant"] for r in rows}
+    stale = [n for n, d in runs.items() if n not in have or
+             os.path.getmtime(os.path.join(d, "wallTime")) > os.path.getmtime(res)]
+    if not stale:
+        if not rows:
+            raise _base.NoResults("no results.csv and no runs (run cases/compressible-vortex/Allrun)")
+        return rows, _base._read(bal)
+    with tempfile.TemporaryDirectory(prefix="vpm-report-cvx-") as tmp:
+        p = subprocess.run([sys.executable, os.path.join(HERE, "analyse"), "--out", tmp]
+                           + list(runs.values()),
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if p.returncode != 0:
+            raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
+        _notes.append("results.csv did not cover " + ", ".join(stale) + ": the table comes "
+                      "from `./analyse` rerun over every run in runs/.")
+        return (_base._read(os.path.join(tmp, "results.csv")),
+                _base._read(os.path.join(tmp, "balances.csv")))
+
+
+def variants():
+    del _notes[:]
+    rows, bal = _analysed()
+    mass = {r["variant"]: r["mass_max"] for r in bal}
+    by = {}
+    for r in rows:
+        by.setdefault(r["variant"], []).append(r)
+    t_rep = max(float(r["t"]) for r in rows)
+    out = []
+    for name, rs in by.items():
+        at = {float(r["t"]): r for r in rs}
+        t = t_rep if t_rep in at else max(at)
+        if t != t_rep:
+            _notes.append(f"{name} ends at t = {t:g} s, before the others (t = {t_rep:g} s).")
+        r = at[t]
+        kind = "stock" if name.startswith("stock") else "coupled"
+        run = os.path.join(RUNS, name)
+        label = "h = " + name.split("-h", 1)[-1]
+        if kind == "coupled" and os.path.isdir(run):
+            sp = _base._spacing(run)
+            if sp:
+                label += ", particles %g" % sp
+        out.append(dict(name=name, kind=kind, cells=int(r["cells"]),
+                        wall_s=float(r["wall_s"]) if r["wall_s"] else None, time=t,
+                        case_dir=run if os.path.isdir(run) else None, label=label,
+                        l2_error=float(r["l2_error"]), peak_ratio=float(r["peak_ratio"]),
+                        centre_error=float(r["centre_error"]), tdip_ratio=float(r["tdip_ratio"]),
+                        mass_max=float(mass[name]) if mass.get(name) else None))
+    return out
+
+
+def notes():
+    return list(_notes) + ["core T dip ratio: (T∞ − min T) over the same for the exact "
+                           "homentropic core at the same cells. Worst mass balance: the largest "
+                           "per-step |change of mass − boundary flux|, relative to the mass that "
+                           "entered in the step."]
+
+
+def view(v):
+    """1.4 m × 1.4 m around the exact vortex centre at the variant's time."""
+    sys.path.insert(0, os.path.join(HERE, "..", "convected-vortex"))
+    import scene
+    xc, yc = scene.Exact(scene.load(v["case_dir"] or HERE)).centre(v["time"] or 0.0)
+    return (xc - 0.7, xc + 0.7, yc - 0.7, yc + 0.7)

@@ -1,0 +1,93 @@
+"""Where a coupled point lies against the stock error-versus-wall-time curve.
+
+The stock curve is the piecewise-linear interpolation, in log(wall time)-log(error), of
+the stock points sorted by wall time. A coupled point (w, e) is compared with the curve at
+its own wall time w: inside the stock points' range by interpolation, outside it by
+extending the nearest segment (flagged as an extrapolation). With a single stock point
+there is no curve: the point is 'below' if it is both faster and more accurate, 'above' if
+both slower and less accurate, else 'undetermined'. Python stdlib only.
+"""
+
+import math
+
+# |log(e / e_curve)| below this counts as "on" the curve (5 %).
+ON_TOLERANCE = math.log(1.05)
+
+
+def _clean(points):
+    pts = sorted((float(w), float(e)) for w, e in points
+                 if w is not None and e is not None and w > 0 and e > 0)
+    # average points that share a wall time (log-mean of their errors)
+    out = []
+    for w, e in pts:
+        if out and out[-1][0] == w:
+            out[-1][1].append(e)
+        else:
+            out.append((w, [e]))
+    return [(w, math.exp(sum(math.log(x) for x in es) / len(es))) for w, es in out]
+
+
+def curve_at(stock, wall):
+    """The stock curve's error at wall time `wall`: (error, how), how one of
+    'interpolated', 'extrapolated-left', 'extrapolated-right', or (None, 'single'/'none')
+    when there are fewer than two stock points."""
+    pts = _clean(stock)
+    if len(pts) < 2:
+        return None, ("single" if pts else "none")
+    lw = math.log(wall)
+    if wall < pts[0][0]:
+        (w0, e0), (w1, e1), how = pts[0], pts[1], "extrapolated-left"
+    elif wall > pts[-1][0]:
+        (w0, e0), (w1, e1), how = pts[-2], pts[-1], "extrapolated-right"
+    else:
+        how = "interpolated"
+        for (w0, e0), (w1, e1) in zip(pts, pts[1:]):
+            if w0 <= wall <= w1:
+                break
+    a = (lw - math.log(w0)) / (math.log(w1) - math.log(w0))
+    return math.exp((1 - a) * math.log(e0) + a * math.log(e1)), how
+
+
+def wall_at(stock, error):
+    """The wall time at which the stock curve reaches `error`, interpolated in log-log
+    between two stock points whose errors bracket it (None when no segment does, so no
+    extrapolation), on the first such segment."""
+    pts = _clean(stock)
+    if error is None or error <= 0:
+        return None
+    for (w0, e0), (w1, e1) in zip(pts, pts[1:]):
+        if min(e0, e1) <= error <= max(e0, e1) and e0 != e1:
+            a = (math.log(error) - math.log(e0)) / (math.log(e1) - math.log(e0))
+            return math.exp((1 - a) * math.log(w0) + a * math.log(w1))
+    return None
+
+
+def compare(stock, wall, error, tol=ON_TOLERANCE):
+    """Compare the coupled point (wall, error) with the stock points [(wall, error), ...].
+
+    Returns a dict: verdict ('below', 'on', 'above', 'undetermined'), curve_error and how
+    (see curve_at), ratio = curve_error / error (> 1: the coupled point is more accurate),
+    left_of_all / below_all (faster / more accurate than every stock point), and the best
+    (most accurate) stock point as best = (wall, error), stock_wall_at_error (wall_at)."""
+    pts = _clean(stock)
+    res = dict(verdict="undetermined", curve_error=None, how="none", ratio=None,
+               stock_wall_at_error=wall_at(pts, error),
+               left_of_all=bool(pts) and all(wall < w for w, _ in pts),
+               below_all=bool(pts) and all(error < e for _, e in pts),
+               best=min(pts, key=lambda p: p[1]) if pts else None)
+    if wall is None or error is None or wall <= 0 or error <= 0:
+        return res
+    ce, how = curve_at(pts, wall)
+    res["how"] = how
+    if ce is None:
+        if len(pts) == 1:
+            w0, e0 = pts[0]
+            if wall <= w0 and error <= e0:
+                res["verdict"] = "below"
+            elif wall >= w0 and error >= e0:
+                res["verdict"] = "above"
+        return res
+    res["curve_error"], res["ratio"] = ce, ce / error
+    d = math.log(error / ce)
+    res["verdict"] = "on" if abs(d) <= tol else ("below" if d < 0 else "above")
+    return res

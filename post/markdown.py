@@ -1,0 +1,125 @@
+"""REPORT.md's section for a scene: what it is, where the coupled points lie against the
+stock curve (one sentence per coupled variant), the plot, the table, the pictures."""
+
+import os
+
+from . import curve
+
+BETTER = {"lower": "lower is better", "higher": "higher is better", "one": "1 is exact"}
+
+
+def _f(x, f="%.3g"):
+    return "" if x is None else f % x
+
+
+def _wall(x):
+    if x is None:
+        return "n/a"
+    return "%.2g s" % x if x < 10 else "%.0f s" % x
+
+
+def verdicts(scene):
+    """One comparison per coupled variant: dicts with the variant, curve.compare's result
+    and the sentence that says where it lies."""
+    key, lab = scene.primary, scene.primary_label
+    stock = [(v["wall_s"], v[key]) for v in scene.stock()]
+    by_point = {(v["wall_s"], v[key]): v["name"] for v in scene.stock()}
+    out = []
+    for v in scene.coupled():
+        c = curve.compare(stock, v["wall_s"], v[key])
+        w, e = v["wall_s"], v[key]
+        pt = f"**{v['name']}** ({lab} {_f(e)} in {_wall(w)})"
+        if w is None or e is None:
+            s = f"{pt}: no wall time or no {lab}, so it cannot be placed against the stock curve."
+        elif c["how"] == "none":
+            s = f"{pt}: the scene has no stock variant with a wall time and an error yet, so there is no stock curve to compare with."
+        elif c["how"] == "single":
+            (w0, e0) = c["best"]
+            rel = {"below": "is below and left of", "above": "is NOT below the stock curve: it is above and right of",
+                   "undetermined": "cannot be placed: with one stock point there is no curve, and it is neither faster and more accurate nor slower and less accurate than"}[c["verdict"]]
+            s = f"{pt} {rel} the only stock point, {by_point.get((w0, e0), 'stock')} ({_f(e0)} in {_wall(w0)})."
+        else:
+            where = {"interpolated": "interpolated between the stock points",
+                     "extrapolated-left": "extrapolated: the coupled run is faster than every stock run",
+                     "extrapolated-right": "extrapolated: the coupled run is slower than every stock run"}[c["how"]]
+            at = f"the stock curve gives {_f(c['curve_error'])} at the same wall time ({where})"
+            if c["verdict"] == "below":
+                s = f"{pt} lies below the stock curve: {at}, {c['ratio']:.3g}× its error"
+            elif c["verdict"] == "on":
+                s = f"{pt} lies on the stock curve (within 5 %): {at}"
+            else:
+                s = (f"{pt} does NOT lie below the stock curve: it lies above it, {at}; the coupled "
+                     f"error is {1 / c['ratio']:.3g}× the stock curve's")
+            sw = c["stock_wall_at_error"]
+            if sw is not None and w:
+                s += (f"; stock reaches that error at {_wall(sw)} on its curve, "
+                      f"{sw / w:.3g}× the coupled wall time")
+            if c["below_all"]:
+                bw, be = c["best"]
+                s += (f"; it is more accurate than every stock run, the best being "
+                      f"{by_point.get((bw, be), 'stock')} ({_f(be)} in {_wall(bw)})")
+            s += "."
+        out.append(dict(variant=v, cmp=c, sentence=s))
+    return out
+
+
+def _cell(x):
+    """A markdown table cell: a '|' in it would split the column."""
+    return str(x).replace("|", "\\|")
+
+
+def table(scene):
+    head = ["variant", "kind", "cells", "wall (s)", "t"]
+    head += [f"{m['label']} ({BETTER.get(m['better'], m['better'])})" for m in scene.measures]
+    head = [_cell(h) for h in head]
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(["---"] * 2 + ["---:"] * (len(head) - 2)) + "|"]
+    for v in scene.variants:
+        name = v["name"] + (f" ({v['label']})" if v.get("label") else "")
+        if v["kind"] == "coupled":
+            name = f"**{name}**"
+        cells = [name, v["kind"], "{:,}".format(v["cells"]) if v["cells"] is not None else "",
+                 _f(v["wall_s"], "%.2f"), _f(v["time"], "%g")]
+        cells += [_f(v[m["key"]], m["fmt"]) for m in scene.measures]
+        lines.append("| " + " | ".join(_cell(c) for c in cells) + " |")
+    return "\n".join(lines)
+
+
+def section(scene, rel, plot_png=None, pictures_png=None, pictures_info=None, picture_note=None,
+            verdict_list=None):
+    """The markdown of a scene's section; rel(path) gives paths relative to REPORT.md."""
+    L = [f"## {scene.title} (`cases/{scene.name}`)", ""]
+    if scene.description:
+        L += [scene.description.strip(), ""]
+    for n in scene.notes:
+        L += [f"- {n}"]
+    if scene.notes:
+        L += [""]
+    if scene.status != "ok":
+        L += [f"No results yet: {scene.message}.", ""]
+        return "\n".join(L) + "\n"
+    vs = verdict_list if verdict_list is not None else verdicts(scene)
+    if vs:
+        L += [f"Against the stock {scene.primary_label}-versus-wall-time curve:", ""]
+        L += [f"- {d['sentence']}" for d in vs]
+        L += [""]
+    else:
+        L += ["No coupled variant yet, so nothing to place against the stock curve.", ""]
+    if plot_png:
+        L += [f"![{scene.title}: {scene.primary_label} against wall time]({rel(plot_png)})", ""]
+        L += [f"*{scene.primary_label} against solver wall time, log-log; stock variants joined "
+              "as a curve (dashed: its straight extension in log-log where a coupled point lies "
+              "outside the stock runs' times), coupled variants in red.*", ""]
+    L += [table(scene), ""]
+    src = os.path.relpath(scene.source, scene.dir) if scene.source else "?"
+    L += [f"*Measures as `cases/{scene.name}/{src}` defines them; wall time is the solver's "
+          "alone on the shared 2-core machine (±20 %).*", ""]
+    if pictures_png:
+        names = ", ".join(d["variant"] for d in (pictures_info or []))
+        L += [f"![{scene.title}: {names}]({rel(pictures_png)})", ""]
+        L += [f"*{names}: the field at the time of the table, rendered with pyvista from the "
+              "OpenFOAM time directories, on one colour scale shared by the panels (cells shown "
+              "flat, no interpolation); discs: the coupled run's vortex particles written with that "
+              "time, coloured and sized by their strength Γ.*", ""]
+    if picture_note:
+        L += [picture_note, ""]
+    return "\n".join(L) + "\n"

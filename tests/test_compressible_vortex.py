@@ -1,0 +1,78 @@
+"""The compressible convected vortex (cases/compressible-vortex: M = 0.5, a homentropic
+Lamb-Oseen core, inviscid, h = r_c), short: stock rhoPimpleFoam and vpmRhoPimpleFoam on the
+coarse mesh for 5 core radii (15 steps), fields written every step, through the case's own
+Allrun and analyse.
+
+The coupled run must hold the vortex: L2 vorticity error <= 0.03, peak >= 0.97 of the exact
+field at the same cells, centre within 0.005, the core's temperature dip within 10% of the
+exact one, vorticity of Utilde alone < 2% of the peak; stock on the same mesh must have lost
+it. Conservation (the paper's Section II.C.2): the change of total mass and total energy in
+the domain must balance the boundary fluxes every step to the level stock rhoPimpleFoam
+reaches on the same case (within 3x of stock's worst step; both are set by the solver
+tolerances). The long run (50 core radii) is ./Allrun in the case: see its README.
+"""
+
+import csv
+import os
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ofcase  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CASE = os.path.join(REPO, "cases", "compressible-vortex")
+
+
+def rows(case, name):
+    with open(os.path.join(case, name)) as f:
+        return list(csv.DictReader(f))
+
+
+class CompressibleVortexShort(unittest.TestCase):
+    def test_coupled_holds_the_vortex_and_conserves_like_stock(self):
+        with ofcase.workdir("compressible-vortex") as tmp:
+            # The case borrows setupFields, analyse and foamfields from its sibling
+            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
+                             os.path.join(tmp, "convected-vortex"))
+            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--only", "vpm-h0.1",
+                       "--distance", "0.5", "--every-step", log="Allrun", timeout=600)
+            res = rows(case, "results.csv")
+            tend = max(float(r["t"]) for r in res)
+            last = {r["variant"]: r for r in res if float(r["t"]) == tend}
+            vpm, stock = last["vpm-h0.1"], last["stock-h0.1"]
+            bal = {r["variant"]: r for r in rows(case, "balances.csv")}
+            print(f"\n  5 r_c, h = r_c: coupled L2 {float(vpm['l2_error']):.4f}, peak "
+                  f"{float(vpm['peak_ratio']):.3f}, centre {float(vpm['centre_error']):.4f}, "
+                  f"T dip {float(vpm['tdip_ratio']):.3f}; stock L2 "
+                  f"{float(stock['l2_error']):.3f}, peak {float(stock['peak_ratio']):.3f}, "
+                  f"T dip {float(stock['tdip_ratio']):.3f}")
+            for v in ("stock-h0.1", "vpm-h0.1"):
+                print(f"  {v}: mass balance max {float(bal[v]['mass_max']):.2e}, energy "
+                      f"balance max {float(bal[v]['energy_max']):.2e} (per step, relative "
+                      "to what entered)")
+            self.assertLessEqual(float(vpm["l2_error"]), 0.03)
+            self.assertGreaterEqual(float(vpm["peak_ratio"]), 0.97)
+            self.assertLessEqual(float(vpm["centre_error"]), 0.005)
+            self.assertLess(abs(float(vpm["tdip_ratio"]) - 1), 0.10)
+            self.assertLess(float(vpm["wtilde_ratio"]), 0.02)
+            self.assertGreater(float(stock["l2_error"]), 10 * float(vpm["l2_error"]))
+            self.assertLess(float(stock["peak_ratio"]), 0.6)
+            for what in ("mass_max", "energy_max"):
+                self.assertTrue(bal["stock-h0.1"][what] and bal["vpm-h0.1"][what],
+                                f"{what}: no balance computed (fields not written every step?)")
+                self.assertLessEqual(float(bal["vpm-h0.1"][what]),
+                                     3 * float(bal["stock-h0.1"][what]), what)
+
+            with open(os.path.join(case, "runs", "vpm-h0.1", "log.vpmRhoPimpleFoam")) as f:
+                log = f.read()
+            self.assertIn("splitVelocity: particles = ", log)
+            for field in ("Utilde", "Uhat", "vorticity", "T", "rho"):
+                self.assertTrue(os.path.isfile(os.path.join(
+                    case, "runs", "vpm-h0.1", ofcase.time_dirs(
+                        os.path.join(case, "runs", "vpm-h0.1"))[-1], field)), field)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
