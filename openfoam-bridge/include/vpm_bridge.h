@@ -45,6 +45,18 @@ int vpm_components(const VpmSolver* solver, char* buf, size_t len);
 int vpm_particle_count(const VpmSolver* solver, size_t* n);
 int vpm_removed_count(const VpmSolver* solver, size_t* n);
 int vpm_remesh_count(const VpmSolver* solver, size_t* n);
+/* Seeding from the mesh vorticity (a [seeding] table; docs/coupling.md, "Seeding"):
+ * create with all cell centres and sizes (m) -> the band of cells each seeding reads;
+ * vpm_seed takes omega~ (1/s) at the band's cells, adds the new particles and returns
+ * their number; the caller then transfers their velocity and flux from u~ and phi~. */
+int vpm_has_seeding(const VpmSolver* solver, int* yes);
+int vpm_seeding_create(VpmSolver* solver, size_t n, const double* x, const double* y,
+                       const double* size, size_t* band);
+int vpm_seeding_band(const VpmSolver* solver, size_t n, size_t* cells);
+int vpm_seeding_due(const VpmSolver* solver, size_t step, int* yes);
+int vpm_seed(VpmSolver* solver, double dt, size_t n, const double* omega, size_t* seeded);
+int vpm_seeding_counts(const VpmSolver* solver, size_t* attempts, size_t* last,
+                       size_t* total, double* gamma);
 int vpm_get_particles(const VpmSolver* solver, size_t n,
                       double* x, double* y, double* gamma, double* sigma);
 int vpm_add_particles(VpmSolver* solver, size_t n, const double* x, const double* y,

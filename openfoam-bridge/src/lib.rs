@@ -12,6 +12,7 @@
 // use; marking them `unsafe fn` would change nothing for their C callers.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
+use rust_vpm::seeding::Seeder;
 use rust_vpm::split_velocity::{PointSet, SegmentSet, Wants};
 use rust_vpm::{io, Coupler, CouplingConfig, ExternalVelocity, Particles, VpmError};
 use std::cell::RefCell;
@@ -130,6 +131,8 @@ pub struct VpmSolver {
     nu: f64,
     point_sets: Vec<PointSet>,
     segment_sets: Vec<SegmentSet>,
+    /// The seeding line, once `vpm_seeding_create` has been called on a file with `[seeding]`.
+    seeder: Option<Seeder>,
 }
 
 fn arg<'a, T>(p: *const T, name: &str) -> std::result::Result<&'a T, Failure> {
@@ -205,7 +208,13 @@ pub extern "C" fn vpm_create(path: *const c_char, nu: f64, duration: f64, out: *
         let path = path_arg(path, "path")?;
         let config = CouplingConfig::from_file(&path)?;
         let coupler = Coupler::new(config, nu, duration)?;
-        *out = Box::into_raw(Box::new(VpmSolver { coupler, nu, point_sets: Vec::new(), segment_sets: Vec::new() }));
+        *out = Box::into_raw(Box::new(VpmSolver {
+            coupler,
+            nu,
+            point_sets: Vec::new(),
+            segment_sets: Vec::new(),
+            seeder: None,
+        }));
         Ok(())
     })
 }
@@ -296,6 +305,114 @@ pub extern "C" fn vpm_removed_count(solver: *const VpmSolver, n: *mut usize) -> 
 pub extern "C" fn vpm_remesh_count(solver: *const VpmSolver, n: *mut usize) -> c_int {
     guard("vpm_remesh_count", || {
         *arg_mut(n, "n")? = arg(solver, "solver")?.coupler.remeshes();
+        Ok(())
+    })
+}
+
+/// Whether the coupling file has a `[seeding]` table (1) or not (0).
+#[no_mangle]
+pub extern "C" fn vpm_has_seeding(solver: *const VpmSolver, yes: *mut c_int) -> c_int {
+    guard("vpm_has_seeding", || {
+        *arg_mut(yes, "yes")? = c_int::from(arg(solver, "solver")?.coupler.config().seeding.is_some());
+        Ok(())
+    })
+}
+
+/// Set up the seeding line on a mesh of `n` cells with centres (x, y) and sizes (m); writes
+/// the number of cells whose vorticity each seeding needs to `*band` (their indices:
+/// `vpm_seeding_band`). An error if the file has no `[seeding]` or the line leaves the mesh.
+#[no_mangle]
+pub extern "C" fn vpm_seeding_create(
+    solver: *mut VpmSolver,
+    n: usize,
+    x: *const f64,
+    y: *const f64,
+    size: *const f64,
+    band: *mut usize,
+) -> c_int {
+    guard("vpm_seeding_create", || {
+        let s = arg_mut(solver, "solver")?;
+        let band = arg_mut(band, "band")?;
+        let cfg = s.coupler.config();
+        let seeding = cfg.seeding.ok_or_else(|| Failure::Arg("the coupling file has no [seeding] table".into()))?;
+        let (h, sigma) = (cfg.particles.spacing, cfg.particles.sigma());
+        let seeder = Seeder::new(seeding, h, sigma, slice(x, n, "x")?, slice(y, n, "y")?, slice(size, n, "size")?)?;
+        *band = seeder.band().len();
+        s.seeder = Some(seeder);
+        Ok(())
+    })
+}
+
+fn seeder_of(s: &VpmSolver) -> std::result::Result<&Seeder, Failure> {
+    s.seeder.as_ref().ok_or_else(|| Failure::Arg("no seeding line: call vpm_seeding_create first".into()))
+}
+
+/// The cell indices (into the mesh passed to `vpm_seeding_create`) of the band, `n` of them.
+#[no_mangle]
+pub extern "C" fn vpm_seeding_band(solver: *const VpmSolver, n: usize, cells: *mut usize) -> c_int {
+    guard("vpm_seeding_band", || {
+        let band = seeder_of(arg(solver, "solver")?)?.band();
+        if n != band.len() {
+            return Err(Failure::Arg(format!("the band has {} cells, {n} asked for", band.len())));
+        }
+        if n > 0 && cells.is_null() {
+            return Err(Failure::Arg("array `cells` is null".into()));
+        }
+        // SAFETY: the caller promises `n` writable size_t at `cells`.
+        let out = if n == 0 { &mut [][..] } else { unsafe { std::slice::from_raw_parts_mut(cells, n) } };
+        out.copy_from_slice(band);
+        Ok(())
+    })
+}
+
+/// Whether step `step` (1, 2, … since the start of the run) is a seeding step (`every`).
+#[no_mangle]
+pub extern "C" fn vpm_seeding_due(solver: *const VpmSolver, step: usize, yes: *mut c_int) -> c_int {
+    guard("vpm_seeding_due", || {
+        let due = seeder_of(arg(solver, "solver")?)?.due(step);
+        *arg_mut(yes, "yes")? = c_int::from(due);
+        Ok(())
+    })
+}
+
+/// Seed from the mesh vorticity ω̃ (1/s) at the band's `n` cells, time step `dt` (s) (for
+/// the check h = u_ref dt, Eq. 26): the new particles join the solver; `*seeded` gets their
+/// number. The caller then transfers their velocity and flux from ũ and φ̃.
+#[no_mangle]
+pub extern "C" fn vpm_seed(solver: *mut VpmSolver, dt: f64, n: usize, omega: *const f64, seeded: *mut usize) -> c_int {
+    guard("vpm_seed", || {
+        let s = arg_mut(solver, "solver")?;
+        let seeded = arg_mut(seeded, "seeded")?;
+        *seeded = 0;
+        let h = s.coupler.config().particles.spacing;
+        let seeder =
+            s.seeder.as_mut().ok_or_else(|| Failure::Arg("no seeding line: call vpm_seeding_create first".into()))?;
+        seeder.check_dt(h, dt)?;
+        let p = seeder.seed(slice(omega, n, "omega")?)?;
+        if !p.is_empty() {
+            s.coupler.add_particles(&p)?;
+        }
+        *seeded = p.len();
+        Ok(())
+    })
+}
+
+/// Seeding counters: attempts, particles at the last attempt, in total, and the total
+/// circulation seeded (m²/s).
+#[no_mangle]
+pub extern "C" fn vpm_seeding_counts(
+    solver: *const VpmSolver,
+    attempts: *mut usize,
+    last: *mut usize,
+    total: *mut usize,
+    gamma: *mut f64,
+) -> c_int {
+    guard("vpm_seeding_counts", || {
+        let (a, l, t, g) = seeder_of(arg(solver, "solver")?)?.counts();
+        *arg_mut(attempts, "attempts")? = a;
+        *arg_mut(last, "last")? = l;
+        *arg_mut(total, "total")? = t;
+        *arg_mut(gamma, "gamma")? = g;
         Ok(())
     })
 }
@@ -876,6 +993,69 @@ mod tests {
         assert!(out[0] > 0.0, "outward radial segment: pressure rises outward");
         assert_eq!(vpm_segment_set_update(h, 7, 0.0), VPM_ERROR);
         assert!(last().contains("no segment set 7"));
+        vpm_destroy(h);
+    }
+
+    /// The seeding calls: a line across a Lamb–Oseen core on a 0.02 grid seeds the particles
+    /// whose |ω̃| passes the threshold, joins them to the solver and counts them; a solver
+    /// without `[seeding]` and a line off the mesh are errors naming the cause.
+    #[test]
+    fn seeding_through_the_c_abi() {
+        let (none, _d0) = solver_from(VORTEX);
+        let mut yes = 1;
+        assert_eq!(vpm_has_seeding(none, &mut yes), VPM_OK);
+        assert_eq!(yes, 0);
+        let (mut cx, mut cy) = (Vec::new(), Vec::new());
+        for j in 0..50 {
+            for i in 0..50 {
+                cx.push(-0.5 + 0.02 * (i as f64 + 0.5));
+                cy.push(-0.5 + 0.02 * (j as f64 + 0.5));
+            }
+        }
+        let size = vec![0.02; cx.len()];
+        let mut band = 0;
+        let rc = vpm_seeding_create(none, cx.len(), cx.as_ptr(), cy.as_ptr(), size.as_ptr(), &mut band);
+        assert_eq!(rc, VPM_ERROR);
+        assert!(last().contains("no [seeding]"), "{}", last());
+        vpm_destroy(none);
+
+        let text = "[particles]\nspacing = 0.02\noverlap = 0.5\n[seeding]\nline = [[0.0, -0.4], [0.0, 0.4]]\n\
+                    relative_threshold = 0.01\nu_ref = 1.0\n";
+        let (h, _d1) = solver_from(text);
+        assert_eq!(vpm_has_seeding(h, &mut yes), VPM_OK);
+        assert_eq!(yes, 1);
+        assert_eq!(
+            vpm_seeding_create(h, cx.len(), cx.as_ptr(), cy.as_ptr(), size.as_ptr(), &mut band),
+            VPM_OK,
+            "{}",
+            last()
+        );
+        let mut cells = vec![0usize; band];
+        assert_eq!(vpm_seeding_band(h, band, cells.as_mut_ptr()), VPM_OK);
+        let omega: Vec<f64> = cells.iter().map(|&i| 15.9 * (-(cx[i] * cx[i] + cy[i] * cy[i]) / 0.01).exp()).collect();
+        let mut seeded = 0;
+        // dt must make h = u_ref dt
+        assert_eq!(vpm_seed(h, 0.01, band, omega.as_ptr(), &mut seeded), VPM_ERROR);
+        assert!(last().contains("Eq. 26"), "{}", last());
+        assert_eq!(vpm_seed(h, 0.02, band, omega.as_ptr(), &mut seeded), VPM_OK, "{}", last());
+        // |ω| ≥ 1% of the peak: r ≤ r_c √ln 100 = 0.215, 21 or 22 points, plus 2 × 2 margin
+        assert!((20..=28).contains(&seeded), "{seeded} seeded");
+        let mut n = 0;
+        assert_eq!(vpm_particle_count(h, &mut n), VPM_OK);
+        assert_eq!(n, seeded);
+        let (mut a, mut l, mut t, mut g) = (0, 0, 0, 0.0);
+        assert_eq!(vpm_seeding_counts(h, &mut a, &mut l, &mut t, &mut g), VPM_OK);
+        assert_eq!((a, l, t), (1, seeded, seeded));
+        assert!(g > 0.0);
+        let mut due = 0;
+        assert_eq!(vpm_seeding_due(h, 3, &mut due), VPM_OK);
+        assert_eq!(due, 1);
+        vpm_destroy(h);
+
+        let off = "[particles]\nspacing = 0.02\n[seeding]\nline = [[0.0, 0.3], [0.0, 0.9]]\n";
+        let (h, _d2) = solver_from(off);
+        assert_eq!(vpm_seeding_create(h, cx.len(), cx.as_ptr(), cy.as_ptr(), size.as_ptr(), &mut band), VPM_ERROR);
+        assert!(last().contains("outside the mesh"), "{}", last());
         vpm_destroy(h);
     }
 }

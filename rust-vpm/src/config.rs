@@ -246,6 +246,66 @@ pub struct CouplingConfig {
     /// `[remesh]`: putting the particles back on their lattice.
     #[serde(default)]
     pub remesh: RemeshConfig,
+    /// `[seeding]`: particles made from the CFD's vorticity on a line (§II.C.4,
+    /// Eqs. 26–33); absent = no seeding, at no cost.
+    #[serde(default)]
+    pub seeding: Option<SeedingConfig>,
+}
+
+/// `[seeding]`: a seeding line and when to seed on it ([`crate::seeding::Seeder`]). The
+/// particles take the spacing h and core σ = h/β of `[particles]`; h should be u_ref Δt
+/// (Eq. 26) so that no vorticity slips past between two seedings.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SeedingConfig {
+    /// The line's end points `[[x0, y0], [x1, y1]]` (m); N = L/h particles (Eq. 27).
+    pub line: [[f64; 2]; 2],
+    /// Attempt a seeding every this many time steps (≥ 1).
+    #[serde(default = "one_step")]
+    pub every: usize,
+    /// Seed only where |ω| ≥ this fraction of the largest |ω| seen on the line so far
+    /// (conditional seeding), in [0, 1).
+    #[serde(default)]
+    pub relative_threshold: f64,
+    /// ... and where |ω| ≥ this (1/s), ≥ 0. Both 0: wherever ω ≠ 0.
+    #[serde(default)]
+    pub absolute_threshold: f64,
+    /// Particles seeded beside each one above the thresholds, on both sides, so that the
+    /// edge of a vortex is not cut off.
+    #[serde(default = "two")]
+    pub margin: usize,
+    /// Weight μ of the fourth-order dissipation in A Γ = ω (Eqs. 32–33), ≥ 0.
+    #[serde(default = "default_dissipation")]
+    pub dissipation: f64,
+    /// Power p of the inverse distance weighting (Eqs. 29–30), > 0; the paper's 7.
+    #[serde(default = "seven")]
+    pub idw_power: f64,
+    /// CFD cell centres weighted for each particle, ≥ 1.
+    #[serde(default = "eight")]
+    pub neighbours: usize,
+    /// u_ref (m/s) of Eq. 26, if given: the run stops unless h = u_ref Δt within 1%.
+    #[serde(default)]
+    pub u_ref: Option<f64>,
+}
+
+fn one_step() -> usize {
+    1
+}
+
+fn two() -> usize {
+    2
+}
+
+fn seven() -> f64 {
+    7.0
+}
+
+fn eight() -> usize {
+    8
+}
+
+fn default_dissipation() -> f64 {
+    crate::seeding::DEFAULT_DISSIPATION
 }
 
 fn one_radian() -> f64 {
@@ -355,8 +415,44 @@ impl CouplingConfig {
                 message: format!("must lie in [0, 1), got {}", r.drop_below),
             });
         }
+        if let Some(sd) = &self.seeding {
+            check_seeding(sd)?;
+        }
         check_vortices(&self.vortices)
     }
+}
+
+fn check_seeding(sd: &SeedingConfig) -> std::result::Result<(), Invalid> {
+    use Seg::Key;
+    let fail = |k: &'static str, message: String| Err(Invalid { path: vec![Key("seeding"), Key(k)], message });
+    let [[x0, y0], [x1, y1]] = sd.line;
+    if ![x0, y0, x1, y1].iter().all(|v| v.is_finite()) || (x1 - x0).hypot(y1 - y0) == 0.0 {
+        return fail("line", format!("needs two distinct finite end points, got {:?}", sd.line));
+    }
+    if sd.every == 0 {
+        return fail("every", "must be >= 1 (steps between seedings)".into());
+    }
+    if !(0.0..1.0).contains(&sd.relative_threshold) {
+        return fail("relative_threshold", format!("must lie in [0, 1), got {}", sd.relative_threshold));
+    }
+    if !(sd.absolute_threshold.is_finite() && sd.absolute_threshold >= 0.0) {
+        return fail("absolute_threshold", format!("must be finite and >= 0, got {}", sd.absolute_threshold));
+    }
+    if !(sd.dissipation.is_finite() && sd.dissipation >= 0.0) {
+        return fail("dissipation", format!("must be finite and >= 0, got {}", sd.dissipation));
+    }
+    if !(sd.idw_power.is_finite() && sd.idw_power > 0.0) {
+        return fail("idw_power", format!("must be finite and > 0, got {}", sd.idw_power));
+    }
+    if sd.neighbours == 0 {
+        return fail("neighbours", "must be >= 1".into());
+    }
+    if let Some(u) = sd.u_ref {
+        if !(u.is_finite() && u > 0.0) {
+            return fail("u_ref", format!("must be finite and > 0, got {u}"));
+        }
+    }
+    Ok(())
 }
 
 /// One step of a key path such as `vortex[1].core_radius`.

@@ -62,7 +62,12 @@ impl Coupler {
         // Diffusion is slow beside convection here (νΔt/σ² ≪ 1): one PSE rate per step.
         let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?.with_diffusion_every_stage(false);
         // The lattice of the first vortex (all are seeded on lattices of spacing h).
-        let origin = config.vortices.first().map_or((0.0, 0.0), |v| (v.x, v.y));
+        // (or, in a scene that only seeds, the seeding line's first end)
+        let origin = match (config.vortices.first(), &config.seeding) {
+            (Some(v), _) => (v.x, v.y),
+            (None, Some(sd)) => (sd.line[0][0], sd.line[0][1]),
+            (None, None) => (0.0, 0.0),
+        };
         let lattice = Lattice { origin, h, sigma, drop_below: config.remesh.drop_below };
         let schedule = Schedule::new(config.remesh.rotation);
         Ok(Coupler { config, particles, stepper, lattice, schedule, remeshes: 0, removed: 0, rates: None, own: None })

@@ -549,9 +549,8 @@ mod tests {
         set.update(&p, Some(rates), 1e-14, Method::Direct, 0.0).unwrap();
         let mut lap = [0.0; 2];
         set.laplacian_integrals(&mut lap).unwrap();
-        let omega = |x: f64, y: f64| {
-            gamma / (2.0 * PI * sigma * sigma) * (-(x * x + y * y) / (2.0 * sigma * sigma)).exp()
-        };
+        let omega =
+            |x: f64, y: f64| gamma / (2.0 * PI * sigma * sigma) * (-(x * x + y * y) / (2.0 * sigma * sigma)).exp();
         let n = 20_000;
         let dy = (yb - ya) / n as f64;
         let exact: f64 = (0..n)
