@@ -7,6 +7,7 @@
 #include "zeroGradientFvPatchField.H"
 #include "fixedValueFvPatchField.H"
 #include "OFstream.H"
+#include "emptyFvPatch.H"
 
 #include <vector>
 
@@ -232,6 +233,139 @@ void Foam::splitVelocity::createSets()
 }
 
 
+void Foam::splitVelocity::createSeeding()
+{
+    // Cell sizes sqrt(V/depth) of the one-cell-thick 2D mesh: the library's test of
+    // whether the line lies in the mesh
+    const scalar depth = mesh_.bounds().span().z();
+    scalarField size(sqrt(mesh_.V().field()/depth));
+    std::vector<double> x, y;
+    xy(mesh_.C().primitiveField(), x, y);
+    size_t nBand = 0;
+    check
+    (
+        vpm_seeding_create(vpm_, x.size(), x.data(), y.data(), size.cdata(), &nBand),
+        "seeding line"
+    );
+    std::vector<size_t> band(nBand);
+    check(vpm_seeding_band(vpm_, nBand, band.data()), "seeding band");
+    seedBand_.setSize(nBand);
+    forAll(seedBand_, i)
+    {
+        seedBand_[i] = label(band[i]);
+    }
+    Info<< "splitVelocity: seeding line reads the vorticity of " << nBand
+        << " cells" << endl;
+}
+
+
+Foam::scalar Foam::splitVelocity::curlZ(const label celli) const
+{
+    // Gauss linear, as fvc::curl, on one cell: (1/V) sum_f S_f x u~_f
+    const volVectorField& Ut = *UtildePtr_;
+    const cell& faces = mesh_.cells()[celli];
+    const surfaceScalarField& w = mesh_.weights();
+    scalar sum = 0;
+    for (const label facei : faces)
+    {
+        vector Uf, Sf;
+        if (mesh_.isInternalFace(facei))
+        {
+            const label o = mesh_.owner()[facei], n = mesh_.neighbour()[facei];
+            Uf = w[facei]*Ut[o] + (1 - w[facei])*Ut[n];
+            Sf = mesh_.Sf()[facei]*(o == celli ? 1 : -1);
+        }
+        else
+        {
+            const label patchi = mesh_.boundaryMesh().whichPatch(facei);
+            const fvPatch& fp = mesh_.boundary()[patchi];
+            if (isA<emptyFvPatch>(fp))
+            {
+                continue;
+            }
+            const label i = facei - fp.start();
+            Uf = Ut.boundaryField()[patchi][i];
+            Sf = mesh_.Sf().boundaryField()[patchi][i];
+        }
+        sum += Sf.x()*Uf.y() - Sf.y()*Uf.x();
+    }
+    return sum/mesh_.V()[celli];
+}
+
+
+void Foam::splitVelocity::seed()
+{
+    seededNow_ = 0;
+    seedTime_ = 0;
+    if (!active() || !seeding_)
+    {
+        return;
+    }
+    const Time& runTime = mesh_.time();
+    int due = 0;
+    check(vpm_seeding_due(vpm_, size_t(runTime.timeIndex()), &due), "seeding due");
+    if (!due)
+    {
+        return;
+    }
+    clockTime clock;
+
+    // The mesh's own vorticity, curl u~ (what the particles do not carry yet), at the
+    // cells next to the line
+    std::vector<double> omega(seedBand_.size());
+    forAll(seedBand_, i)
+    {
+        omega[i] = curlZ(seedBand_[i]);
+    }
+    size_t seeded = 0;
+    check
+    (
+        vpm_seed(vpm_, runTime.deltaTValue(), omega.size(), omega.data(), &seeded),
+        "seeding"
+    );
+    seededNow_ = label(seeded);
+    if (seeded > 0)
+    {
+        // Transfer: u^ and phi^ with the new particles; u~ and phi~ lose the difference,
+        // at every stored time level, so u = u~ + u^ and the total flux do not change
+        const vectorField UhatBefore(UhatPtr_().primitiveField());
+        const surfaceScalarField phiHatBefore("phiHatBefore", *phiHatPtr_);
+        evaluate(runTime.value(), false);
+        const vectorField dUhat(UhatPtr_().primitiveField() - UhatBefore);
+        surfaceScalarField dPhi("dPhiHat", *phiHatPtr_ - phiHatBefore);
+        if (rho_)
+        {
+            dPhi = fvc::interpolate(*rho_)*dPhi;
+        }
+
+        volVectorField& Ut = *UtildePtr_;
+        surfaceScalarField& phiT = *phiTildePtr_;
+        for (label level = 0; level <= Ut.nOldTimes(); ++level)
+        {
+            volVectorField& Ul = level == 0 ? Ut : (level == 1 ? Ut.oldTime() : Ut.oldTime().oldTime());
+            Ul.primitiveFieldRef() -= dUhat;
+        }
+        for (label level = 0; level <= phiT.nOldTimes(); ++level)
+        {
+            surfaceScalarField& phil =
+                level == 0 ? phiT : (level == 1 ? phiT.oldTime() : phiT.oldTime().oldTime());
+            phil -= dPhi;
+        }
+        constrainUtilde();
+        Ut.correctBoundaryConditions();
+        constrainFlux(phiT);
+
+        // The transfer's own check: u~ + u^ is still u
+        transferError_ =
+            gMax(mag(Ut.primitiveField() + UhatPtr_().primitiveField() - U_.primitiveField())())
+           /max(gMax(mag(U_.primitiveField())()), VSMALL);
+    }
+    seedTime_ = clock.elapsedTime();
+    stepLibraryTime_ += seedTime_;
+    totalLibraryTime_ += seedTime_;
+}
+
+
 void Foam::splitVelocity::evaluate(scalar t, bool withSource)
 {
     volVectorField& Uhat = *UhatPtr_;
@@ -441,7 +575,11 @@ Foam::splitVelocity::splitVelocity
     segmentSet_(0),
     stepLibraryTime_(0),
     totalLibraryTime_(0),
-    phaseTime_(Zero)
+    phaseTime_(Zero),
+    seeding_(false),
+    seededNow_(0),
+    seedTime_(0),
+    transferError_(0)
 {
     const fileName config(mesh_.time().constant()/"vpmProperties.toml");
     if (!isFile(config))
@@ -473,7 +611,10 @@ Foam::splitVelocity::splitVelocity
     }
     size_t n = 0;
     check(vpm_particle_count(vpm, &n), "particle count");
-    if (n == 0)
+    int hasSeeding = 0;
+    check(vpm_has_seeding(vpm, &hasSeeding), "seeding");
+    seeding_ = hasSeeding;
+    if (n == 0 && !seeding_)
     {
         Info<< "splitVelocity: " << config.name()
             << " creates no particles: the stock solver" << nl << endl;
@@ -573,6 +714,10 @@ Foam::splitVelocity::splitVelocity
     faceForcePtr_->setOriented();
 
     createSets();
+    if (seeding_)
+    {
+        createSeeding();
+    }
 
     // u~ = u - u^ at the start (the source is first needed after the first advance)
     evaluate(runTime.value(), false);
@@ -819,6 +964,20 @@ void Foam::splitVelocity::report() const
         << ", cells+faces " << phaseTime_[1]
         << ", face sources " << phaseTime_[2] << "; total " << totalLibraryTime_ << " s)"
         << nl << "    active: " << components_.c_str() << endl;
+    if (seeding_)
+    {
+        size_t attempts = 0, last = 0, total = 0;
+        double gamma = 0;
+        check(vpm_seeding_counts(vpm_, &attempts, &last, &total, &gamma), "seeding counts");
+        Info<< "splitVelocity: seeded = " << seededNow_ << " (attempts "
+            << label(attempts) << ", total " << label(total) << ", Gamma seeded "
+            << gamma << " m2/s, " << seedTime_ << " s)";
+        if (seededNow_ > 0)
+        {
+            Info<< "; after the transfer max|Utilde + Uhat - U|/max|U| = " << transferError_;
+        }
+        Info<< endl;
+    }
 }
 
 

@@ -129,11 +129,27 @@ class splitVelocity
         //  sampling of u~ within advance [s]
         FixedList<scalar, 4> phaseTime_;
 
+        //- Seeding ([seeding] in vpmProperties.toml): the cells next to the line whose
+        //  vorticity the library reads, empty without seeding
+        bool seeding_;
+        labelList seedBand_;
+        //- Particles seeded this step, and the seeding's wall time this step [s]
+        label seededNow_;
+        scalar seedTime_;
+        //- max|u~ + u^ - u|/max|u| after this step's transfer
+        scalar transferError_;
+
 
     // Private Member Functions
 
         //- Abort with the library's message if status is not VPM_OK
         void check(int status, const char* what) const;
+
+        //- The seeding line and the cells it reads
+        void createSeeding();
+
+        //- (curl u~).z of one cell, Gauss linear as fvc::curl [1/s]
+        scalar curlZ(const label celli) const;
 
         //- Patch field types of u~ from those of u (FatalError for unsupported ones)
         wordList UtildePatchTypes();
@@ -218,6 +234,11 @@ public:
 
         //- The face force times rAUf, the term that joins phiHbyA
         tmp<surfaceScalarField> phiForce(const volScalarField& rAU) const;
+
+        //- End of a time step, on seeding steps: particles from the mesh vorticity on the
+        //  seeding line (Eqs. 26-33), then their velocity and flux taken out of u~ and
+        //  phi~ (and their stored old times), so u and the total flux are unchanged
+        void seed();
 
         //- Compressible, within an outer corrector: the sources again with the latest
         //  u~ (the particle field is evaluated once a step, in correct())

@@ -132,6 +132,9 @@ int main(int argc, char *argv[])
         laminarTransport.correct();
         turbulence->correct();
 
+        // Split velocity: seed particles from the mesh vorticity on the seeding line,
+        // taking their velocity and flux out of Utilde and phiTilde
+        vpm.seed();
         vpm.report();
 
         runTime.write();

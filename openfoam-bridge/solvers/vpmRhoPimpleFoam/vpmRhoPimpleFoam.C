@@ -206,6 +206,9 @@ int main(int argc, char *argv[])
 
         rho = thermo.rho();
 
+        // Split velocity: seed particles from the mesh vorticity on the seeding line,
+        // taking their velocity and flux out of Utilde and phiTilde
+        vpm.seed();
         vpm.report();
 
         runTime.write();
