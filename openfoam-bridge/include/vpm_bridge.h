@@ -42,6 +42,11 @@ int vpm_describe(const VpmSolver* solver, char* buf, size_t len);
 /* The active components alone (FMM tolerance, diffusion, remeshing, free stream). */
 int vpm_components(const VpmSolver* solver, char* buf, size_t len);
 
+/* Whether a component is on: "laplacian", "energy", "particle_output", "seeding". */
+int vpm_wants(const VpmSolver* solver, const char* what, int* yes);
+/* Points evaluated since the start, by kind (u^, grad u^, Lap u^, omega^), one line. */
+int vpm_counters(const VpmSolver* solver, char* buf, size_t len);
+
 int vpm_particle_count(const VpmSolver* solver, size_t* n);
 int vpm_removed_count(const VpmSolver* solver, size_t* n);
 int vpm_remesh_count(const VpmSolver* solver, size_t* n);

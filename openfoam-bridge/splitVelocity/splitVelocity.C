@@ -167,7 +167,7 @@ void Foam::splitVelocity::createSets()
     );
 
     // Compressible: cell centres again, with grad u^ for the energy source's u~.s_m(u^)
-    if (rho_)
+    if (rho_ && energySource_)
     {
         xy(mesh_.C().primitiveField(), x, y);
         check
@@ -420,7 +420,7 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
     // with its gradient); the source then takes u~ from t^n
     clock.timeIncrement();
     check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
-    if (rho_)
+    if (rho_ && energySource_)
     {
         check(vpm_point_set_update(vpm_, cellSet_, t), "cell centres with the gradient");
     }
@@ -456,7 +456,7 @@ void Foam::splitVelocity::faceSources()
         ub[s] = Ub.x();
         vb[s] = Ub.y();
     }
-    std::vector<double> laplacianIntegral(rho_ ? nSeg : 0);
+    std::vector<double> laplacianIntegral(rho_ && laplacian_ ? nSeg : 0);
     if (rho_)
     {
         // The inviscid acceleration and Lap(u^) apart: rho and mu_eff vary
@@ -465,11 +465,13 @@ void Foam::splitVelocity::faceSources()
             vpm_segment_set_acceleration
             (
                 vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
-                lineIntegral.data(), laplacianIntegral.data()
+                lineIntegral.data(), laplacian_ ? laplacianIntegral.data() : nullptr
             ),
             "face sources"
         );
-
+    }
+    if (rho_ && energySource_)
+    {
         const label nCells = mesh_.nCells();
         std::vector<double> uc(nCells), vc(nCells), ax(nCells), ay(nCells);
         forAll(Ut, celli)
@@ -507,7 +509,7 @@ void Foam::splitVelocity::faceSources()
     // Face force = (integral of f along the segment) x deltaCoeff x |S_f|: what
     // snGrad(p)|S_f| is for p, with the coefficients the pressure Laplacian uses
     toFaces(lineIntegral, *faceForcePtr_);
-    if (rho_)
+    if (faceLaplacianPtr_.valid())
     {
         toFaces(laplacianIntegral, *faceLaplacianPtr_);
     }
@@ -572,6 +574,9 @@ Foam::splitVelocity::splitVelocity
     vpm_(nullptr),
     centreSet_(0),
     cellSet_(0),
+    laplacian_(false),
+    energySource_(false),
+    particleOutput_(true),
     segmentSet_(0),
     stepLibraryTime_(0),
     totalLibraryTime_(0),
@@ -631,7 +636,7 @@ Foam::splitVelocity::splitVelocity
             << exit(FatalError);
     }
 
-    char line[512];
+    char line[1024];
     check(vpm_components(vpm_, line, sizeof(line)), "components");
     components_ = line;
     check(vpm_describe(vpm_, line, sizeof(line)), "describe");
@@ -684,7 +689,20 @@ Foam::splitVelocity::splitVelocity
             dimensionedScalar(dimVolume/dimTime/dimTime, Zero)
         )
     );
-    if (rho_)
+    // Components ([sources], [output]): what is off is neither allocated nor evaluated
+    int on = 0;
+    check(vpm_wants(vpm_, "laplacian", &on), "components");
+    laplacian_ = on;
+    check(vpm_wants(vpm_, "energy", &on), "components");
+    energySource_ = on && rho_;
+    check(vpm_wants(vpm_, "particle_output", &on), "components");
+    particleOutput_ = on;
+    if (!particleOutput_)
+    {
+        Info<< "splitVelocity: particle output off: this run cannot be restarted"
+            << " with its particles" << endl;
+    }
+    if (rho_ && laplacian_)
     {
         faceLaplacianPtr_.reset
         (
@@ -696,6 +714,9 @@ Foam::splitVelocity::splitVelocity
             )
         );
         faceLaplacianPtr_->setOriented();
+    }
+    if (energySource_)
+    {
         accelerationPtr_.reset
         (
             new volVectorField::Internal
@@ -859,6 +880,10 @@ Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
     const volScalarField& muEff
 ) const
 {
+    if (!faceLaplacianPtr_.valid())
+    {
+        return rhof*faceForce();
+    }
     return rhof*faceForce() + fvc::interpolate(muEff)*faceLaplacianPtr_();
 }
 
@@ -936,6 +961,13 @@ void Foam::splitVelocity::write() const
     volVectorField wHat("vorticityHat", w() - fvc::curl(*UtildePtr_));
     wHat.write();
 
+    char counts[512];
+    check(vpm_counters(vpm_, counts, sizeof(counts)), "counters");
+    Info<< "splitVelocity: evaluated since the start: " << counts << endl;
+    if (!particleOutput_)
+    {
+        return;
+    }
     const fileName dir(mesh_.time().timePath()/"uniform");
     mkDir(dir);
     check

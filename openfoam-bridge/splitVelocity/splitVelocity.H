@@ -111,6 +111,12 @@ class splitVelocity
         size_t cellSet_;
         size_t segmentSet_;
 
+        //- Components ([sources], [output] of vpmProperties.toml): mu Lap(u^) in the
+        //  compressible face force, the compressible energy source, particle files
+        bool laplacian_;
+        bool energySource_;
+        bool particleOutput_;
+
         //- Faces of the segment set: internal faces, then (patch, face) of fixed-p patches
         labelList segmentPatch_;
         labelList segmentFace_;
@@ -206,6 +212,12 @@ public:
         bool active() const
         {
             return vpm_ != nullptr;
+        }
+
+        //- Compressible: is the energy source on ([sources] energy)?
+        bool energySourceOn() const
+        {
+            return active() && energySource_;
         }
 
         volVectorField& Utilde()

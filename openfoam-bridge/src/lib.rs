@@ -133,6 +133,30 @@ pub struct VpmSolver {
     segment_sets: Vec<SegmentSet>,
     /// The seeding line, once `vpm_seeding_create` has been called on a file with `[seeding]`.
     seeder: Option<Seeder>,
+    /// Whether ν∇²û is evaluated (`[sources] laplacian`).
+    laplacian: bool,
+    /// Points evaluated since the start, by what was evaluated at them: the log's proof
+    /// that a component that is off costs nothing.
+    counts: Counts,
+}
+
+/// Evaluations since the start (points, summed over updates).
+#[derive(Debug, Clone, Copy, Default)]
+struct Counts {
+    velocity: u64,
+    gradient: u64,
+    laplacian: u64,
+    vorticity: u64,
+}
+
+impl Counts {
+    fn add(&mut self, n: usize, w: Wants) {
+        let n = n as u64;
+        self.velocity += n;
+        self.gradient += if w.gradient { n } else { 0 };
+        self.laplacian += if w.laplacian { n } else { 0 };
+        self.vorticity += if w.vorticity { n } else { 0 };
+    }
 }
 
 fn arg<'a, T>(p: *const T, name: &str) -> std::result::Result<&'a T, Failure> {
@@ -207,6 +231,7 @@ pub extern "C" fn vpm_create(path: *const c_char, nu: f64, duration: f64, out: *
         *out = std::ptr::null_mut();
         let path = path_arg(path, "path")?;
         let config = CouplingConfig::from_file(&path)?;
+        let laplacian = config.wants_laplacian(nu);
         let coupler = Coupler::new(config, nu, duration)?;
         *out = Box::into_raw(Box::new(VpmSolver {
             coupler,
@@ -214,6 +239,8 @@ pub extern "C" fn vpm_create(path: *const c_char, nu: f64, duration: f64, out: *
             point_sets: Vec::new(),
             segment_sets: Vec::new(),
             seeder: None,
+            laplacian,
+            counts: Counts::default(),
         }));
         Ok(())
     })
@@ -229,18 +256,67 @@ pub extern "C" fn vpm_destroy(solver: *mut VpmSolver) {
 }
 
 /// The active components (FMM tolerance, diffusion, remeshing, free stream).
-fn components(c: &Coupler) -> String {
+fn components(s: &VpmSolver) -> String {
+    let c = &s.coupler;
     let cfg = c.config();
+    let on = |b: bool| if b { "on" } else { "off" };
     format!(
-        "FMM tol {:.1e}, PSE diffusion {}, remesh {}, free stream {}",
+        "FMM tol {:.1e} ({:?}), PSE diffusion {}, remesh {}, free stream {}, Laplacian of u^ {}, energy source {} \
+         (compressible only), seeding {}, particle output {}",
         cfg.fmm.tol,
+        cfg.fmm.method,
         match c.diffusion() {
             Some(d) => format!("on (nu {})", d.nu),
             None => "off".into(),
         },
         if cfg.remesh.rotation > 0.0 { format!("every {} rad of rotation", cfg.remesh.rotation) } else { "off".into() },
         cfg.free_stream.map_or("none".into(), |f| format!("({}, {})", f.u, f.v)),
+        on(s.laplacian),
+        on(cfg.wants_energy_source()),
+        cfg.seeding.map_or("off".into(), |sd| format!("on (line {:?}, every {} steps)", sd.line, sd.every)),
+        on(cfg.output.particles),
     )
+}
+
+/// Whether a component is on: `what` is "laplacian", "energy", "particle_output" or
+/// "seeding"; writes 1 or 0 to `*yes`.
+#[no_mangle]
+pub extern "C" fn vpm_wants(solver: *const VpmSolver, what: *const c_char, yes: *mut c_int) -> c_int {
+    guard("vpm_wants", || {
+        let s = arg(solver, "solver")?;
+        let name = path_arg(what, "what")?;
+        let cfg = s.coupler.config();
+        let on = match name.to_str().unwrap_or("") {
+            "laplacian" => s.laplacian,
+            "energy" => cfg.wants_energy_source(),
+            "particle_output" => cfg.output.particles,
+            "seeding" => cfg.seeding.is_some(),
+            other => {
+                return Err(Failure::Arg(format!(
+                    "unknown component `{other}` (laplacian, energy, particle_output, seeding)"
+                )))
+            }
+        };
+        *arg_mut(yes, "yes")? = c_int::from(on);
+        Ok(())
+    })
+}
+
+/// What was evaluated since the start, one line: the points at which û, its gradient, its
+/// Laplacian and the particle vorticity were evaluated.
+#[no_mangle]
+pub extern "C" fn vpm_counters(solver: *const VpmSolver, buf: *mut c_char, len: usize) -> c_int {
+    guard("vpm_counters", || {
+        let c = arg(solver, "solver")?.counts;
+        copy_out(
+            &format!(
+                "u^ at {} points, grad u^ at {}, Lap u^ at {}, omega^ at {}",
+                c.velocity, c.gradient, c.laplacian, c.vorticity
+            ),
+            buf,
+            len,
+        )
+    })
 }
 
 /// Write `text` NUL-terminated into `buf` of `len` bytes (truncated if needed).
@@ -263,14 +339,14 @@ fn copy_out(text: &str, buf: *mut c_char, len: usize) -> Outcome {
 #[no_mangle]
 pub extern "C" fn vpm_describe(solver: *const VpmSolver, buf: *mut c_char, len: usize) -> c_int {
     guard("vpm_describe", || {
-        let c = &arg(solver, "solver")?.coupler;
-        let cfg = c.config();
+        let s = arg(solver, "solver")?;
+        let (c, cfg) = (&s.coupler, s.coupler.config());
         let text = format!(
             "{} particles (sigma {} m, spacing {} m), {}",
             c.particles().len(),
             cfg.particles.sigma(),
             cfg.particles.spacing,
-            components(c)
+            components(s)
         );
         copy_out(&text, buf, len)
     })
@@ -279,7 +355,7 @@ pub extern "C" fn vpm_describe(solver: *const VpmSolver, buf: *mut c_char, len: 
 /// The active components alone (for a per-step log line), as `vpm_describe`.
 #[no_mangle]
 pub extern "C" fn vpm_components(solver: *const VpmSolver, buf: *mut c_char, len: usize) -> c_int {
-    guard("vpm_components", || copy_out(&components(&arg(solver, "solver")?.coupler), buf, len))
+    guard("vpm_components", || copy_out(&components(arg(solver, "solver")?), buf, len))
 }
 
 /// Number of particles.
@@ -666,7 +742,10 @@ pub extern "C" fn vpm_point_set_update(solver: *mut VpmSolver, id: usize, time: 
         let s = arg_mut(solver, "solver")?;
         point_set(s, id)?;
         let (tol, method) = (s.coupler.config().fmm.tol, s.coupler.config().fmm.method);
-        Ok(s.point_sets[id].update(s.coupler.particles(), s.coupler.rates(), tol, method, time)?)
+        s.point_sets[id].update(s.coupler.particles(), s.coupler.rates(), tol, method, time)?;
+        let set = &s.point_sets[id];
+        s.counts.add(set.len(), set.wants());
+        Ok(())
     })
 }
 
@@ -756,6 +835,7 @@ pub extern "C" fn vpm_segment_set_create(
             slice(ay, n, "ay")?.to_vec(),
             slice(bx, n, "bx")?.to_vec(),
             slice(by, n, "by")?.to_vec(),
+            s.laplacian,
         )?;
         s.segment_sets.push(set);
         *id = s.segment_sets.len() - 1;
@@ -770,7 +850,10 @@ pub extern "C" fn vpm_segment_set_update(solver: *mut VpmSolver, id: usize, time
         let s = arg_mut(solver, "solver")?;
         segment_set(s, id)?;
         let (tol, method) = (s.coupler.config().fmm.tol, s.coupler.config().fmm.method);
-        Ok(s.segment_sets[id].update(s.coupler.particles(), s.coupler.rates(), tol, method, time)?)
+        s.segment_sets[id].update(s.coupler.particles(), s.coupler.rates(), tol, method, time)?;
+        let points = s.segment_sets[id].points();
+        s.counts.add(points.len(), points.wants());
+        Ok(())
     })
 }
 
@@ -790,8 +873,9 @@ pub extern "C" fn vpm_segment_set_sources(
     guard("vpm_segment_set_sources", || {
         let s = arg(solver, "solver")?;
         let set = segment_set(s, id)?;
+        // ν∇²û only if evaluated (`[sources] laplacian`)
         Ok(set.line_integrals(
-            s.nu,
+            if s.laplacian { s.nu } else { 0.0 },
             [slice(u_tilde_a, n, "u_tilde_a")?, slice(v_tilde_a, n, "v_tilde_a")?],
             [slice(u_tilde_b, n, "u_tilde_b")?, slice(v_tilde_b, n, "v_tilde_b")?],
             slice_mut(out, n, "out")?,

@@ -250,6 +250,52 @@ pub struct CouplingConfig {
     /// Eqs. 26–33); absent = no seeding, at no cost.
     #[serde(default)]
     pub seeding: Option<SeedingConfig>,
+    /// `[sources]`: which terms of the split-velocity sources are evaluated.
+    #[serde(default)]
+    pub sources: SourcesConfig,
+    /// `[output]`: what the solver writes besides the fields.
+    #[serde(default)]
+    pub output: CouplingOutputConfig,
+}
+
+/// On, off, or decided by the case (`"auto"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Switch {
+    #[default]
+    Auto,
+    On,
+    Off,
+}
+
+/// `[sources]`: the terms of s_m and s_e (Eqs. 14–15). A term that is off is not
+/// evaluated and its storage is not allocated.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SourcesConfig {
+    /// ν∇²û, the viscous stress on û: "auto" = on iff the case's laminar viscosity is > 0.
+    #[serde(default)]
+    pub laplacian: Switch,
+    /// The energy source of the compressible split form (and the ∇û at cell centres it
+    /// needs): "auto" = on in compressible solvers. Off is for experiments only: the
+    /// energy equation is then not the split form.
+    #[serde(default)]
+    pub energy: Switch,
+}
+
+/// `[output]` of a coupled solver.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CouplingOutputConfig {
+    /// Write `<time>/uniform/vpmParticles.csv` at every write time (needed to restart).
+    #[serde(default = "yes")]
+    pub particles: bool,
+}
+
+impl Default for CouplingOutputConfig {
+    fn default() -> Self {
+        CouplingOutputConfig { particles: true }
+    }
 }
 
 /// `[seeding]`: a seeding line and when to seed on it ([`crate::seeding::Seeder`]). The
@@ -350,6 +396,20 @@ impl Default for CoupledDiffusionConfig {
 }
 
 impl CouplingConfig {
+    /// Whether ν∇²û is evaluated, for a case of laminar viscosity `nu` (m²/s).
+    pub fn wants_laplacian(&self, nu: f64) -> bool {
+        match self.sources.laplacian {
+            Switch::Auto => nu > 0.0,
+            Switch::On => true,
+            Switch::Off => false,
+        }
+    }
+
+    /// Whether a compressible solver adds the energy source.
+    pub fn wants_energy_source(&self) -> bool {
+        self.sources.energy != Switch::Off
+    }
+
     /// Read, parse and validate a coupling file.
     pub fn from_file(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| VpmError::io(path, e))?;

@@ -107,6 +107,11 @@ impl PointSet {
         self.x.is_empty()
     }
 
+    /// What the set evaluates.
+    pub fn wants(&self) -> Wants {
+        self.wants
+    }
+
     /// The points' x and y (m).
     pub fn points(&self) -> (&[f64], &[f64]) {
         (&self.x, &self.y)
@@ -300,11 +305,14 @@ pub struct SegmentSet {
     first: Vec<usize>,
     /// The quadrature points of the latest update, segment by segment.
     points: PointSet,
+    /// What is evaluated at them.
+    wants: Wants,
 }
 
 impl SegmentSet {
-    /// Segments from (ax, ay) to (bx, by) (m).
-    pub fn new(ax: Vec<f64>, ay: Vec<f64>, bx: Vec<f64>, by: Vec<f64>) -> Result<Self> {
+    /// Segments from (ax, ay) to (bx, by) (m), with ∇²û along them only if `laplacian`
+    /// (the viscous term; an inviscid case skips its evaluation).
+    pub fn new(ax: Vec<f64>, ay: Vec<f64>, bx: Vec<f64>, by: Vec<f64>, laplacian: bool) -> Result<Self> {
         let n = ax.len();
         for (what, len) in [("segment ay", ay.len()), ("segment bx", bx.len()), ("segment by", by.len())] {
             if len != n {
@@ -316,8 +324,9 @@ impl SegmentSet {
                 return Err(VpmError::InvalidTarget { index: i, field: what, value: c[i] });
             }
         }
-        let points = PointSet::new(Vec::new(), Vec::new(), Wants::SOURCE)?;
-        Ok(SegmentSet { ax, ay, bx, by, first: vec![0; n + 1], points })
+        let wants = Wants { laplacian, ..Wants::SOURCE };
+        let points = PointSet::new(Vec::new(), Vec::new(), wants)?;
+        Ok(SegmentSet { ax, ay, bx, by, first: vec![0; n + 1], points, wants })
     }
 
     /// Number of segments.
@@ -371,7 +380,7 @@ impl SegmentSet {
             }
         }
         self.first[n] = gx.len();
-        self.points = PointSet::new(gx, gy, Wants::SOURCE)?;
+        self.points = PointSet::new(gx, gy, self.wants)?;
         self.points.update(particles, rates, tol, method, time)
     }
 
@@ -544,7 +553,7 @@ mod tests {
         let (gamma, sigma) = (0.5, 0.05);
         let p = vortex_at(0.0, 0.0, gamma, sigma);
         let (x0, ya, yb) = (0.03, -0.02, 0.025);
-        let mut set = SegmentSet::new(vec![x0, 0.0], vec![ya, 0.01], vec![x0, 0.04], vec![yb, 0.03]).unwrap();
+        let mut set = SegmentSet::new(vec![x0, 0.0], vec![ya, 0.01], vec![x0, 0.04], vec![yb, 0.03], true).unwrap();
         let rates = ParticleRates { u: &[0.0], v: &[0.0], dgamma: &[0.0] };
         set.update(&p, Some(rates), 1e-14, Method::Direct, 0.0).unwrap();
         let mut lap = [0.0; 2];
@@ -624,7 +633,7 @@ mod tests {
             }
         }
         let n = ax.len();
-        let mut seg = SegmentSet::new(ax, ay, bx, by).unwrap();
+        let mut seg = SegmentSet::new(ax, ay, bx, by, true).unwrap();
         let rest = ParticleRates { u: &[0.0], v: &[0.0], dgamma: &[0.0] };
         seg.update(&p, Some(rest), 1e-13, Method::Direct, 0.0).unwrap();
         let zero = vec![0.0; n];

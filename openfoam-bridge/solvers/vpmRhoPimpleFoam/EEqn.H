@@ -22,7 +22,7 @@
 
     // Split velocity: the energy source of the split form, with the kinetic energy
     // K of Utilde (docs/coupling.md)
-    if (vpm.active())
+    if (vpm.energySourceOn())
     {
         EEqn -= vpm.energySource(p, -fvc::div(turbulence->devRhoReff()));
     }

@@ -33,7 +33,11 @@ if (pimple.momentumPredictor())
         solve
         (
             UEqn
-         == fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
+         == (
+                vpmGaussGradp
+              ? fvc::reconstruct(vpmForce()) - fvc::grad(p)
+              : fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
+            )
         );
     }
     else

@@ -101,7 +101,12 @@ if (vpm.active())
 {
     // Split velocity: Utilde from the face force and the pressure, then the tilde
     // mass flux and u = Utilde + Uhat
-    Ut = HbyA + rAU*fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf());
+    Ut = HbyA + rAU*
+    (
+        vpmGaussGradp
+      ? fvc::reconstruct(vpmForce()) - fvc::grad(p)
+      : fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
+    );
     Ut.correctBoundaryConditions();
     fvOptions.correct(Ut);
     phiT = phi - fvc::interpolate(rho)*vpm.phiHat();

@@ -117,7 +117,12 @@ if (vpm.active())
 {
     // Split velocity: Utilde from the face force and the pressure, then the tilde
     // mass flux and u = Utilde + Uhat
-    Ut = HbyA + rAtU*fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf());
+    Ut = HbyA + rAtU*
+    (
+        vpmGaussGradp
+      ? fvc::reconstruct(vpmForce()) - fvc::grad(p)
+      : fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
+    );
     Ut.correctBoundaryConditions();
     fvOptions.correct(Ut);
     phiT = phi - fvc::interpolate(rho)*vpm.phiHat();
