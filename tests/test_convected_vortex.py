@@ -5,6 +5,8 @@ L2 vorticity error <= 0.03, peak >= 0.97 of the exact field at the same cells, c
 0.005, vorticity of Utilde alone < 2% of the peak. Stock on the same mesh must have lost it
 (the comparison that makes the coupled numbers mean something).
 
+A restart from a written time reproduces the uninterrupted run to round-off.
+
 Bad input: an unknown key in constant/vpmProperties.toml, and a velocity condition the split
 velocity does not support, must stop vpmPisoFoam with a message naming where, and leave
 no time directory behind.
@@ -12,6 +14,7 @@ no time directory behind.
 
 import csv
 import os
+import re
 import sys
 import unittest
 
@@ -59,27 +62,58 @@ class ConvectedVortexShort(unittest.TestCase):
 
 
 class Restart(unittest.TestCase):
-    def test_restart_reads_the_particles_and_keeps_the_vortex(self):
-        """Run to t = 0.5, restart from the written time to t = 1: the particles come from
-        0.5/uniform/vpmParticles.csv and the vortex is as good as without the restart."""
+    def test_restart_reproduces_the_uninterrupted_run(self):
+        """Run 0 -> 1 straight, writing at 0.5; then restart a copy from 0.5 -> 1: it reads
+        the particles (0.5/uniform/vpmParticles.csv), the remeshing clock and counters
+        (vpmState.toml), Utilde and phiTilde with their old times (Utilde_0, phiTilde_0),
+        and must give the same fields and particles at t = 1 to round-off (written with 17
+        digits; measured: bit for bit). Remeshing happens on both sides of t = 0.5."""
         with ofcase.workdir("convected-vortex-restart") as tmp:
             case = ofcase.copy_case(CASE, os.path.join(tmp, "convected-vortex"))
-            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.5", "--no-analyse",
-                       log="Allrun", timeout=300)
-            run = os.path.join(case, "runs", "vpm-h0.1")
-            self.assertTrue(os.path.isfile(os.path.join(run, "0.5", "uniform", "vpmParticles.csv")))
-            ofcase.set_entry(run, "system/controlDict", "startFrom", "latestTime")
-            ofcase.set_entry(run, "system/controlDict", "endTime", "1")
-            log = ofcase.run(run, "vpmPisoFoam", log="vpmPisoFoam.restart", timeout=300)
-            with open(log) as f:
+            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.0333333333333333",
+                       "--no-analyse", log="Allrun", timeout=300)
+            straight = os.path.join(case, "runs", "vpm-h0.1")
+            for t in ofcase.time_dirs(straight, include_zero=False):
+                ofcase.shutil.rmtree(os.path.join(straight, t))
+            for key, value in (("writePrecision", "17"), ("writeInterval", "15"), ("endTime", "1.0"),
+                               ("startFrom", "latestTime")):
+                ofcase.set_entry(straight, "system/controlDict", key, value)
+            log1 = ofcase.run(straight, "vpmPisoFoam", log="vpmPisoFoam", timeout=300)
+            for f in ("vpmParticles.csv", "vpmState.toml"):
+                self.assertTrue(os.path.isfile(os.path.join(straight, "0.5", "uniform", f)), f)
+            for f in ("Utilde_0", "phiTilde_0"):
+                self.assertTrue(os.path.isfile(os.path.join(straight, "0.5", f)), f)
+            split = ofcase.copy_case(straight, os.path.join(case, "runs", "restarted"))
+            ofcase.shutil.rmtree(os.path.join(split, "1"))
+            log2 = ofcase.run(split, "vpmPisoFoam", log="vpmPisoFoam.restart", timeout=300)
+            with open(log2) as f:
                 text = f.read()
             self.assertIn("particles read from", text)
-            self.assertTrue(os.path.isdir(os.path.join(run, "1")))
-            ofcase.run(case, sys.executable, os.path.join(case, "analyse"), run, "--out", case,
-                       "--no-plot", log="analyse")
-            rows = {float(r["t"]): r for r in results(case)}
-            self.assertLessEqual(float(rows[1.0]["l2_error"]), 0.03)
-            self.assertLessEqual(float(rows[1.0]["centre_error"]), 0.005)
+            self.assertIn("Utilde and phiTilde read from 0.5", text)
+            with open(log1) as f:
+                counts = [int(m) for m in re.findall(r"remeshes (\d+)", f.read())]
+            self.assertGreater(counts[14], 0, "a remesh before t = 0.5")
+            self.assertGreater(counts[-1], counts[14], "and after")
+            n = ofcase.n_cells(split)
+            for field in ("U", "Utilde", "p"):
+                a = ofcase.read_field(os.path.join(straight, "1", field), n).internal
+                b = ofcase.read_field(os.path.join(split, "1", field), n).internal
+                flat = (lambda v: [x for t in v for x in t]) if isinstance(a[0], (tuple, list)) \
+                    else (lambda v: list(v))
+                fa, fb = flat(a), flat(b)
+                scale = max(abs(x) for x in fa)
+                diff = max(abs(x - y) for x, y in zip(fa, fb))
+                print(f"\n  restart at 0.5, t = 1: max |{field} straight - restarted| = {diff:.2e}"
+                      f" (of max {scale:.3g})", end="")
+                self.assertLessEqual(diff, 1e-12 * scale, field)
+            with open(os.path.join(straight, "1", "uniform", "vpmParticles.csv")) as f:
+                pa = list(csv.reader(f))
+            with open(os.path.join(split, "1", "uniform", "vpmParticles.csv")) as f:
+                pb = list(csv.reader(f))
+            self.assertEqual(len(pa), len(pb))
+            worst = max(abs(float(x) - float(y)) for ra, rb in zip(pa[1:], pb[1:])
+                        for x, y in zip(ra, rb))
+            self.assertLessEqual(worst, 1e-12)
 
 
 class BadInput(unittest.TestCase):

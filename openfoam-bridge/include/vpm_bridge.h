@@ -68,6 +68,9 @@ int vpm_add_particles(VpmSolver* solver, size_t n, const double* x, const double
                       const double* gamma, const double* sigma);
 /* CSV x,y,gamma,sigma, written atomically; read replaces all particles (restart). */
 int vpm_write_particles(const VpmSolver* solver, const char* path);
+/* Restart state (remeshing clock, counters, the seeder's peak), TOML, written atomically. */
+int vpm_write_state(const VpmSolver* solver, const char* path);
+int vpm_read_state(VpmSolver* solver, const char* path);
 int vpm_read_particles(VpmSolver* solver, const char* path);
 
 /* RK4 (Eq. 7) with PSE (Eq. 8) from t to t + dt, particles moving with u^_p plus u~ from

@@ -644,23 +644,42 @@ Foam::splitVelocity::splitVelocity
         << "    U is the total velocity u = Utilde + Uhat;"
         << " the finite-volume equations solve for Utilde" << endl;
 
-    UtildePtr_.reset
+    // A restart from a time this solver wrote reads Utilde and phiTilde (with their old
+    // times, Utilde_0 and phiTilde_0, which the backward scheme and ddtCorr need), so it
+    // reproduces the uninterrupted run; otherwise u~ = u - u^ below
+    const wordList UtildeTypes(UtildePatchTypes());
+    IOobject UtildeIO
     (
-        new volVectorField
-        (
-            IOobject
-            (
-                "Utilde",
-                runTime.timeName(),
-                mesh_,
-                IOobject::NO_READ,
-                IOobject::NO_WRITE
-            ),
-            mesh_,
-            dimensionedVector(U.dimensions(), Zero),
-            UtildePatchTypes()
-        )
+        "Utilde",
+        runTime.timeName(),
+        mesh_,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
     );
+    const bool restartTilde =
+        UtildeIO.typeHeaderOk<volVectorField>(true)
+     && IOobject
+        (
+            "phiTilde", runTime.timeName(), mesh_, IOobject::MUST_READ
+        ).typeHeaderOk<surfaceScalarField>(true);
+    if (restartTilde)
+    {
+        UtildePtr_.reset(new volVectorField(UtildeIO, mesh_));
+    }
+    else
+    {
+        UtildeIO.readOpt() = IOobject::NO_READ;
+        UtildePtr_.reset
+        (
+            new volVectorField
+            (
+                UtildeIO,
+                mesh_,
+                dimensionedVector(U.dimensions(), Zero),
+                UtildeTypes
+            )
+        );
+    }
     UhatPtr_.reset
     (
         new volVectorField
@@ -739,24 +758,54 @@ Foam::splitVelocity::splitVelocity
     {
         createSeeding();
     }
+    const fileName state(runTime.timePath()/"uniform"/"vpmState.toml");
+    if (isFile(state))
+    {
+        check(vpm_read_state(vpm_, state.c_str()), state.c_str());
+    }
 
-    // u~ = u - u^ at the start (the source is first needed after the first advance)
+    // u^ at the start; u~ = u - u^ unless read (the source is first needed after the
+    // first advance)
     evaluate(runTime.value(), false);
     volVectorField& Ut = *UtildePtr_;
-    Ut.primitiveFieldRef() = U.primitiveField() - UhatPtr_().primitiveField();
-    constrainUtilde();
-    Ut.correctBoundaryConditions();
-
-    // phi~: the volume flux, or (compressible) the mass flux rho_f u~_f.S_f
-    phiTildePtr_.reset
-    (
-        new surfaceScalarField
+    if (restartTilde)
+    {
+        Info<< "splitVelocity: Utilde and phiTilde read from " << runTime.timeName()
+            << endl;
+        phiTildePtr_.reset
         (
-            IOobject("phiTilde", runTime.timeName(), mesh_),
-            rho_ ? fvc::interpolate(*rho_)*fvc::flux(Ut) : fvc::flux(Ut)
-        )
-    );
-    constrainFlux(*phiTildePtr_);
+            new surfaceScalarField
+            (
+                IOobject
+                (
+                    "phiTilde", runTime.timeName(), mesh_,
+                    IOobject::MUST_READ, IOobject::AUTO_WRITE
+                ),
+                mesh_
+            )
+        );
+    }
+    else
+    {
+        Ut.primitiveFieldRef() = U.primitiveField() - UhatPtr_().primitiveField();
+        constrainUtilde();
+        Ut.correctBoundaryConditions();
+
+        // phi~: the volume flux, or (compressible) the mass flux rho_f u~_f.S_f
+        phiTildePtr_.reset
+        (
+            new surfaceScalarField
+            (
+                IOobject
+                (
+                    "phiTilde", runTime.timeName(), mesh_,
+                    IOobject::NO_READ, IOobject::AUTO_WRITE
+                ),
+                rho_ ? fvc::interpolate(*rho_)*fvc::flux(Ut) : fvc::flux(Ut)
+            )
+        );
+        constrainFlux(*phiTildePtr_);
+    }
 
     stepLibraryTime_ = clock.elapsedTime();
     totalLibraryTime_ = stepLibraryTime_;
@@ -954,7 +1003,7 @@ void Foam::splitVelocity::write() const
     {
         return;
     }
-    UtildePtr_().write();
+    // (Utilde and phiTilde are written by runTime.write(), with their old times)
     UhatPtr_().write();
     tmp<volVectorField> w(vorticity());
     w().write();
@@ -975,6 +1024,7 @@ void Foam::splitVelocity::write() const
         vpm_write_particles(vpm_, (dir/"vpmParticles.csv").c_str()),
         "write particles"
     );
+    check(vpm_write_state(vpm_, (dir/"vpmState.toml").c_str()), "write state");
 }
 
 

@@ -14,7 +14,7 @@
 
 use rust_vpm::seeding::Seeder;
 use rust_vpm::split_velocity::{PointSet, SegmentSet, Wants};
-use rust_vpm::{io, Coupler, CouplingConfig, ExternalVelocity, Particles, VpmError};
+use rust_vpm::{io, Coupler, CouplerState, CouplingConfig, ExternalVelocity, Particles, VpmError};
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_uchar, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -539,6 +539,33 @@ pub extern "C" fn vpm_write_particles(solver: *const VpmSolver, path: *const c_c
     guard("vpm_write_particles", || {
         let s = arg(solver, "solver")?;
         Ok(io::write_particles_csv(&path_arg(path, "path")?, s.coupler.particles())?)
+    })
+}
+
+/// Write the restart state (remeshing clock, counters, seeder's peak) as TOML, atomically.
+#[no_mangle]
+pub extern "C" fn vpm_write_state(solver: *const VpmSolver, path: *const c_char) -> c_int {
+    guard("vpm_write_state", || {
+        let s = arg(solver, "solver")?;
+        let mut state = s.coupler.state();
+        if let Some(sd) = &s.seeder {
+            sd.save(&mut state);
+        }
+        Ok(state.write(&path_arg(path, "path")?)?)
+    })
+}
+
+/// Read a restart state written by `vpm_write_state` (after `vpm_seeding_create`, if any).
+#[no_mangle]
+pub extern "C" fn vpm_read_state(solver: *mut VpmSolver, path: *const c_char) -> c_int {
+    guard("vpm_read_state", || {
+        let s = arg_mut(solver, "solver")?;
+        let state = CouplerState::read(&path_arg(path, "path")?)?;
+        s.coupler.set_state(&state)?;
+        if let Some(sd) = s.seeder.as_mut() {
+            sd.restore(&state);
+        }
+        Ok(())
     })
 }
 

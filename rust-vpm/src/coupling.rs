@@ -15,6 +15,48 @@ use crate::remesh::{Lattice, Schedule};
 use crate::scene::{seed_vortices, Core};
 use crate::split_velocity::ParticleRates;
 use crate::{induce_self, Particles};
+use std::path::Path;
+
+/// What a restart needs besides the particles and the CFD fields, so that it reproduces the
+/// uninterrupted run: the remeshing clock, the counters and the seeder's running peak.
+/// Written as `<time>/uniform/vpmState.toml` beside `vpmParticles.csv`.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CouplerState {
+    /// Rotation (rad) accumulated since the last remesh.
+    pub turned: f64,
+    pub remeshes: usize,
+    pub removed: usize,
+    /// The seeder's running peak |ω̃| (1/s) and counters (zero without seeding).
+    #[serde(default)]
+    pub seeding_peak: f64,
+    #[serde(default)]
+    pub seeding_attempts: usize,
+    #[serde(default)]
+    pub seeded_total: usize,
+    #[serde(default)]
+    pub seeded_gamma: f64,
+}
+
+impl CouplerState {
+    /// Write as TOML, atomically (a temporary file renamed).
+    pub fn write(&self, path: &Path) -> Result<()> {
+        let text =
+            toml::to_string(self).map_err(|e| VpmError::Format { path: path.to_path_buf(), message: e.to_string() })?;
+        let tmp = path.with_extension("toml.tmp");
+        std::fs::write(&tmp, text).map_err(|e| VpmError::io(&tmp, e))?;
+        std::fs::rename(&tmp, path).map_err(|e| VpmError::io(path, e))
+    }
+
+    /// Read a file written by [`CouplerState::write`].
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| VpmError::io(path, e))?;
+        toml::from_str(&text).map_err(|e| {
+            let (line, column) = e.span().map_or((1, 1), |s| crate::config::line_column(&text, s.start));
+            VpmError::Parse { path: path.to_path_buf(), line, column, message: e.message().to_string() }
+        })
+    }
+}
 
 /// Particles of a coupled solver and how they move.
 #[derive(Debug, Clone)]
@@ -149,6 +191,31 @@ impl Coupler {
     /// Remeshes so far.
     pub fn remeshes(&self) -> usize {
         self.remeshes
+    }
+
+    /// The restart state (the seeder's part is filled in by its owner).
+    pub fn state(&self) -> CouplerState {
+        CouplerState {
+            turned: self.schedule.turned,
+            remeshes: self.remeshes,
+            removed: self.removed,
+            ..Default::default()
+        }
+    }
+
+    /// Take up a restart state.
+    pub fn set_state(&mut self, s: &CouplerState) -> Result<()> {
+        if !(s.turned.is_finite() && s.turned >= 0.0) {
+            return Err(VpmError::InvalidOption {
+                name: "restart state turned",
+                value: s.turned.to_string(),
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+        self.schedule.turned = s.turned;
+        self.remeshes = s.remeshes;
+        self.removed = s.removed;
+        Ok(())
     }
 
     /// Compute the particles' rates at the current state: dx/dt = û_p + `u_tilde` (Eq. 21;

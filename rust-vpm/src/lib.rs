@@ -49,7 +49,7 @@ pub mod tree;
 pub mod vorticity;
 
 pub use config::{CouplingConfig, SceneConfig};
-pub use coupling::Coupler;
+pub use coupling::{Coupler, CouplerState};
 pub use diffusion::Diffusion;
 pub use error::{Result, VpmError};
 pub use evaluate::{induce, induce_self, EvalOptions, Evaluation, Gradient, Induced, Method, MethodUsed, Timings};

@@ -348,6 +348,22 @@ impl Seeder {
     pub fn counts(&self) -> (usize, usize, usize, f64) {
         (self.attempts, self.seeded_last, self.seeded_total, self.gamma_total)
     }
+
+    /// Fill in the seeder's part of a restart state.
+    pub fn save(&self, s: &mut crate::coupling::CouplerState) {
+        s.seeding_peak = self.peak;
+        s.seeding_attempts = self.attempts;
+        s.seeded_total = self.seeded_total;
+        s.seeded_gamma = self.gamma_total;
+    }
+
+    /// Take up the seeder's part of a restart state.
+    pub fn restore(&mut self, s: &crate::coupling::CouplerState) {
+        self.peak = s.seeding_peak;
+        self.attempts = s.seeding_attempts;
+        self.seeded_total = s.seeded_total;
+        self.gamma_total = s.seeded_gamma;
+    }
 }
 
 /// Strengths Γ (m²/s) of particles of core `sigma` (m) at (x, y), in order along a
