@@ -102,6 +102,9 @@ class CommandFailed(AssertionError):
     pass
 
 
+last_returncode = None  # of the last run(): an int, or a string for a timeout
+
+
 def run(case, *cmd, log=None, timeout=300, env=None, check=True):
     """Run cmd in the case folder with the OpenFOAM environment; stdout+stderr go to
     case/log.<name> (name: log, or the application; 'mpirun -np 2 app' gives app.parallel).
@@ -129,6 +132,8 @@ def run(case, *cmd, log=None, timeout=300, env=None, check=True):
             rc = f"timeout after {timeout} s"
         except FileNotFoundError:
             rc = "command not found (is it built? scripts/build-openfoam.sh)"
+    global last_returncode
+    last_returncode = rc
     if check and rc != 0:
         with open(log_path, "rb") as fi:
             tail = fi.read()[-3000:].decode(errors="replace")

@@ -26,7 +26,7 @@ fi
 command -v python3 >/dev/null || { echo "tests/run.sh: python3 not found (apt-get install python3)" >&2; exit 1; }
 
 files=()
-for f in tests/test_*.py; do
+for f in tests/test_*.py tests/stability/test_*.py; do
   [ -e "$f" ] || continue
   if [ ${#patterns[@]} -gt 0 ]; then
     keep=0; for p in "${patterns[@]}"; do case "$f" in *"$p"*) keep=1 ;; esac; done
@@ -42,7 +42,7 @@ for f in "${files[@]}"; do
   echo "=== $f"
   t0=$SECONDS
   # One process per file: a crash or hang in one file does not hide the others' results.
-  if (cd tests && PYTHONDONTWRITEBYTECODE=1 python3 -m unittest -v "$(basename "${f%.py}")" 2>&1); then :; else failed+=("$f"); fi
+  if (cd "$(dirname "$f")" && PYTHONDONTWRITEBYTECODE=1 python3 -m unittest -v "$(basename "${f%.py}")" 2>&1); then :; else failed+=("$f"); fi
   took[$f]=$((SECONDS - t0))
 done
 

@@ -59,6 +59,8 @@ int vpm_seeding_create(VpmSolver* solver, size_t n, const double* x, const doubl
                        const double* size, size_t* band);
 int vpm_seeding_band(const VpmSolver* solver, size_t n, size_t* cells);
 int vpm_seeding_due(const VpmSolver* solver, size_t step, int* yes);
+/* The vortex peak |omega~| (1/s) the relative threshold refers to (the mesh's at the start). */
+int vpm_seeding_reference(VpmSolver* solver, double peak);
 int vpm_seed(VpmSolver* solver, double dt, size_t n, const double* omega, size_t* seeded);
 int vpm_seeding_counts(const VpmSolver* solver, size_t* attempts, size_t* last,
                        size_t* total, double* gamma);

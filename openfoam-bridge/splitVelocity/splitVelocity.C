@@ -9,6 +9,7 @@
 #include "OFstream.H"
 #include "emptyFvPatch.H"
 
+#include <cmath>
 #include <vector>
 
 // * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
@@ -574,6 +575,11 @@ Foam::splitVelocity::splitVelocity
     vpm_(nullptr),
     centreSet_(0),
     cellSet_(0),
+    healthBoundFactor_(100),
+    UScale_(1),
+    pRef_(0),
+    pScale_(1),
+    rhoScale_(1),
     laplacian_(false),
     energySource_(false),
     particleOutput_(true),
@@ -749,6 +755,14 @@ Foam::splitVelocity::splitVelocity
 
     search_.reset(new meshSearch(mesh_, polyMesh::FACE_PLANES));
 
+    // Scales for the blow-up check (checkHealth): the largest |u|, |p - p_mean| and rho
+    // at the start
+    UScale_ = max(gMax(mag(U.primitiveField())()), SMALL);
+    pRef_ = gAverage(p_.primitiveField());
+    pScale_ = gMax(mag(p_.primitiveField() - pRef_)());
+    pScale_ = max(pScale_, 0.5*sqr(UScale_)*(rho_ ? gMax(rho_->primitiveField()) : 1.0));
+    rhoScale_ = rho_ ? gMax(rho_->primitiveField()) : 1.0;
+
     // Fluxes and face forces change sign with the face orientation
     phiHatPtr_->setOriented();
     faceForcePtr_->setOriented();
@@ -805,6 +819,16 @@ Foam::splitVelocity::splitVelocity
             )
         );
         constrainFlux(*phiTildePtr_);
+    }
+
+    if (seeding_)
+    {
+        // The relative threshold refers to the vortex peak on the mesh at the start
+        const scalar peak =
+            gMax(mag(fvc::curl(Ut)().primitiveField().component(vector::Z))());
+        check(vpm_seeding_reference(vpm_, peak), "seeding reference");
+        Info<< "splitVelocity: seeding threshold relative to |curl Utilde|max = " << peak
+            << " 1/s at the start" << endl;
     }
 
     stepLibraryTime_ = clock.elapsedTime();
@@ -997,12 +1021,13 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::vorticity() const
 }
 
 
-void Foam::splitVelocity::write() const
+void Foam::splitVelocity::write()
 {
     if (!active() || !mesh_.time().writeTime())
     {
         return;
     }
+    lastWrite_ = mesh_.time().timeName();
     // (Utilde and phiTilde are written by runTime.write(), with their old times)
     UhatPtr_().write();
     tmp<volVectorField> w(vorticity());
@@ -1028,16 +1053,82 @@ void Foam::splitVelocity::write() const
 }
 
 
+void Foam::splitVelocity::checkField
+(
+    const word& name,
+    const scalarField& magnitude,
+    const scalar bound
+) const
+{
+    forAll(magnitude, celli)
+    {
+        const scalar m = magnitude[celli];
+        if (std::isfinite(m) && m <= bound)
+        {
+            continue;
+        }
+        const Time& runTime = mesh_.time();
+        FatalErrorInFunction
+            << "time " << runTime.timeName() << " (step " << runTime.timeIndex() << "): "
+            << name << " in cell " << celli << " at " << mesh_.C()[celli] << " is "
+            << (std::isfinite(m) ? "beyond the blow-up bound" : "not finite")
+            << " (|" << name << "| = " << m << ", bound " << bound << ", "
+            << healthBoundFactor_ << " x the largest at the start). "
+            << "The fields of this step are not written; last good time written: "
+            << (lastWrite_.empty() ? word("none (only the start)") : lastWrite_)
+            << exit(FatalError);
+    }
+}
+
+
+void Foam::splitVelocity::checkHealth() const
+{
+    // The first bad step stops the run, naming the field, the cell and where; nothing of
+    // it is written (the solver writes after report())
+    checkField("U", mag(U_.primitiveField())(), healthBoundFactor_*UScale_);
+    checkField("Utilde", mag(UtildePtr_().primitiveField())(), healthBoundFactor_*UScale_);
+    const scalarField dp(mag(p_.primitiveField() - pRef_));
+    checkField("p", dp, healthBoundFactor_*max(pScale_, VSMALL));
+    if (rho_)
+    {
+        checkField("rho", mag(rho_->primitiveField())(), healthBoundFactor_*rhoScale_);
+    }
+}
+
+
 void Foam::splitVelocity::report() const
 {
     if (!active())
     {
         return;
     }
+    checkHealth();
     size_t n = 0, removed = 0, remeshes = 0;
     check(vpm_particle_count(vpm_, &n), "particle count");
     check(vpm_removed_count(vpm_, &removed), "removed count");
     check(vpm_remesh_count(vpm_, &remeshes), "remesh count");
+    // Invariants: circulation (particles, mesh curl u~, total), kinetic energy
+    // 1/2 sum |u|^2 V (times rho compressible), per unit depth
+    const scalar depth = mesh_.bounds().span().z();
+    std::vector<double> px(n), py(n), pg(n), ps(n);
+    if (n > 0)
+    {
+        check(vpm_get_particles(vpm_, n, px.data(), py.data(), pg.data(), ps.data()), "particles");
+    }
+    scalar gammaParticles = 0;
+    for (const double g : pg)
+    {
+        gammaParticles += g;
+    }
+    const scalar gammaMesh =
+        gSum(fvc::curl(*UtildePtr_)().primitiveField().component(vector::Z)*mesh_.V().field())
+       /depth;
+    const scalarField ke(0.5*magSqr(U_.primitiveField())*mesh_.V().field());
+    const scalar kinetic = (rho_ ? gSum(rho_->primitiveField()*ke) : gSum(ke))/depth;
+    Info<< "splitVelocity: invariants: circulation particles " << gammaParticles
+        << " + mesh " << gammaMesh << " = " << gammaParticles + gammaMesh
+        << " m2/s, kinetic energy " << kinetic
+        << (rho_ ? " J/m" : " m4/s2") << ", particles " << label(n) << endl;
     Info<< "splitVelocity: particles = " << label(n)
         << " (removed " << label(removed) << ", remeshes " << label(remeshes) << ")"
         << ", max|Uhat| = " << gMax(mag(UhatPtr_().primitiveField()))

@@ -111,6 +111,17 @@ class splitVelocity
         size_t cellSet_;
         size_t segmentSet_;
 
+        //- The blow-up check: a field beyond this factor times its scale at the start
+        //  (|u|, |p - p_mean| or 1/2 rho |u|^2, rho) stops the run
+        scalar healthBoundFactor_;
+        scalar UScale_;
+        scalar pRef_;
+        scalar pScale_;
+        scalar rhoScale_;
+
+        //- The last time written, for the message of a failed step
+        word lastWrite_;
+
         //- Components ([sources], [output] of vpmProperties.toml): mu Lap(u^) in the
         //  compressible face force, the compressible energy source, particle files
         bool laplacian_;
@@ -156,6 +167,13 @@ class splitVelocity
 
         //- (curl u~).z of one cell, Gauss linear as fvc::curl [1/s]
         scalar curlZ(const label celli) const;
+
+        //- Stop with a message naming the cell if a magnitude is not finite or beyond
+        //  the bound
+        void checkField(const word& name, const scalarField& magnitude, const scalar bound) const;
+
+        //- The per-step health check of U, Utilde, p (and rho)
+        void checkHealth() const;
 
         //- Patch field types of u~ from those of u (FatalError for unsupported ones)
         wordList UtildePatchTypes();
@@ -296,7 +314,7 @@ public:
         tmp<volVectorField> vorticity() const;
 
         //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write times
-        void write() const;
+        void write();
 
         //- One log line per step: particles, max|u^|, time in the library
         void report() const;

@@ -441,6 +441,18 @@ pub extern "C" fn vpm_seeding_band(solver: *const VpmSolver, n: usize, cells: *m
     })
 }
 
+/// The vortex peak |ω̃| (1/s) the relative threshold refers to: the largest on the mesh at
+/// the start (the running peak on the line is used when larger).
+#[no_mangle]
+pub extern "C" fn vpm_seeding_reference(solver: *mut VpmSolver, peak: f64) -> c_int {
+    guard("vpm_seeding_reference", || {
+        let s = arg_mut(solver, "solver")?;
+        let sd =
+            s.seeder.as_mut().ok_or_else(|| Failure::Arg("no seeding line: call vpm_seeding_create first".into()))?;
+        Ok(sd.set_reference_peak(peak)?)
+    })
+}
+
 /// Whether step `step` (1, 2, … since the start of the run) is a seeding step (`every`).
 #[no_mangle]
 pub extern "C" fn vpm_seeding_due(solver: *const VpmSolver, step: usize, yes: *mut c_int) -> c_int {
@@ -670,6 +682,21 @@ pub extern "C" fn vpm_advance(solver: *mut VpmSolver, t: f64, dt: f64, sampler: 
             return Err(Failure::Arg(m));
         }
         stepped?;
+        // A particle that went non-finite stops the run here, named, with the particles
+        // of the start of the step kept
+        if let Err(e) = s.coupler.particles().validate() {
+            let at = match &e {
+                VpmError::InvalidParticle { index, .. } if *index < before.len() => {
+                    format!(
+                        " (it was at ({}, {}) with gamma {} at t = {t})",
+                        before.x[*index], before.y[*index], before.gamma[*index]
+                    )
+                }
+                _ => String::new(),
+            };
+            s.coupler.set_particles(before)?;
+            return Err(Failure::Arg(format!("the particle step from t = {t} went wrong: {e}{at}")));
+        }
         let p = s.coupler.particles();
         let n = p.len();
         let (mut u, mut v) = (vec![0.0; n], vec![0.0; n]);

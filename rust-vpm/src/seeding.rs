@@ -34,9 +34,11 @@
 //!   Γ = ω h², the first line carries the overlap of the strip it starts.)
 //! - Only the cells next to the line are read: the k nearest cell centres of each line
 //!   point, chosen once (R*-tree over all cells); each seeding costs O(N_line k), not O(mesh).
-//! - Conditional seeding: a particle is seeded where |ω̃| ≥ max(absolute, relative × the
-//!   largest |ω̃| seen on the line so far), plus `margin` neighbours on each side; each
-//!   contiguous run is solved on its own (D₄ must not reach across a gap).
+//! - Conditional seeding: a particle is seeded where |ω̃| ≥ max(absolute, relative × peak),
+//!   the peak being the larger of the largest |ω̃| on the mesh at the start (the vortex's,
+//!   [`Seeder::set_reference_peak`]) and the largest seen on the line so far, plus `margin`
+//!   neighbours on each side; each contiguous run is solved on its own (D₄ must not reach
+//!   across a gap). Where the vortex is made during the run, set `absolute_threshold`.
 
 use crate::config::SeedingConfig;
 use crate::error::{Result, VpmError};
@@ -277,6 +279,21 @@ impl Seeder {
     /// The candidate particle centres on the line (m).
     pub fn line_points(&self) -> (&[f64], &[f64]) {
         (&self.x, &self.y)
+    }
+
+    /// The vortex peak the relative threshold refers to, if larger than the largest |ω̃|
+    /// seen on the line so far: the solver passes the largest |ω̃| on the mesh at the start
+    /// (1/s), so that a line the vortex never reaches does not seed its own noise.
+    pub fn set_reference_peak(&mut self, peak: f64) -> Result<()> {
+        if !(peak.is_finite() && peak >= 0.0) {
+            return Err(VpmError::InvalidOption {
+                name: "seeding reference peak",
+                value: peak.to_string(),
+                reason: "must be finite and >= 0".into(),
+            });
+        }
+        self.peak = self.peak.max(peak);
+        Ok(())
     }
 
     /// Whether time step `step` (1, 2, …) is a seeding step.

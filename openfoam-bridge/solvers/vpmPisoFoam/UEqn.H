@@ -21,11 +21,12 @@ if (piso.momentumPredictor())
 {
     if (vpm.active())
     {
-        // The particle source as a face force beside snGrad(p), as buoyancy
+        // The particle source as a face force (reconstructed), the pressure by its
+        // cell gradient as in stock pisoFoam (see pEqn.H)
         solve
         (
             UEqn
-         == fvc::reconstruct(vpm.faceForce() - fvc::snGrad(p)*mesh.magSf())
+         == fvc::reconstruct(vpm.faceForce()) - fvc::grad(p)
         );
     }
     else

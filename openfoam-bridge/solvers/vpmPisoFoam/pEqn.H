@@ -47,11 +47,13 @@ while (piso.correctNonOrthogonal())
         if (vpm.active())
         {
             phi = phiT + vpm.phiHat();
-            Ut = HbyA
-              + rAU*fvc::reconstruct
-                (
-                    (phiForce() - pEqn.flux())/fvc::interpolate(rAU)
-                );
+            // The pressure by its cell gradient, as stock pisoFoam; only the
+            // particles' face force is reconstructed. reconstruct(-pEqn.flux()/rAUf)
+            // (the buoyant-solver form) is the same on uniform Cartesian cells, but on
+            // non-orthogonal ones it amplified round-off exponentially even without
+            // particles (cases/naca0021-seeding/README.md, "Solver change").
+            Ut = HbyA - rAU*fvc::grad(p)
+              + rAU*fvc::reconstruct(phiForce()/fvc::interpolate(rAU));
         }
     }
 }

@@ -1,0 +1,71 @@
+"""Blade-vortex interaction (cases/bvi-naca0012), short: the Scully vortex (Γ/(U c) = −0.2,
+r_c = 0.05 c, 0.26 c below the chord line) carried at M 0.8 from X_v = −2 to 0.8 chords past
+a NACA 0012, inviscid, on the case's very coarse test H-grid (7,296 cells, 0.2 m = 4 r_c on
+the vortex path), through the case's own Allrun (--short) and analyse: stock
+rhoPimpleFoam and vpmRhoPimpleFoam, each from the precursor flow without the vortex.
+
+The lift response must have the right sign and timing: the clockwise vortex passing below
+induces a downwash at the airfoil, so C_l falls (negative) as it approaches, and is at its
+lowest with the vortex under the leading edge: the minimum of C_l lies in
+X_v ∈ [−0.4, 0.4], C_l at X_v = −1 is at most half of that minimum and C_l has risen
+again by the end (X_v = 0.8). The coupled run, whose vortex is carried by the particles,
+must respond at least as strongly as stock on the same mesh, where the vortex diffuses
+(4 core radii per cell). Runs in about 2.5 minutes on 2 cores.
+"""
+
+import csv
+import os
+import shutil
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ofcase  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+CASE = os.path.join(REPO, "cases", "bvi-naca0012")
+
+
+def lift(case, variant):
+    """(X_v, C_l) of one variant from the case's lift.csv."""
+    out = []
+    with open(os.path.join(case, "lift.csv")) as f:
+        for r in csv.DictReader(f):
+            if r.get("Cl_" + variant):
+                out.append((float(r["X_v"]), float(r["Cl_" + variant])))
+    return out
+
+
+def at(curve, x):
+    return min(curve, key=lambda p: abs(p[0] - x))[1]
+
+
+class BviShort(unittest.TestCase):
+    def check_response(self, curve, name):
+        self.assertTrue(curve, f"{name}: no lift history")
+        self.assertGreaterEqual(curve[-1][0], 0.79, f"{name}: stopped at X_v = {curve[-1][0]}")
+        xmin, clmin = min(curve, key=lambda p: p[1])
+        print(f"  {name}: C_l min {clmin:.4f} at X_v = {xmin:.2f}; C_l(-1) {at(curve, -1):.4f}, "
+              f"C_l(end) {curve[-1][1]:.4f}")
+        self.assertLess(clmin, -0.05, f"{name}: no negative lift response")
+        self.assertGreaterEqual(xmin, -0.4, f"{name}: lift minimum too early (X_v = {xmin})")
+        self.assertLessEqual(xmin, 0.4, f"{name}: lift minimum too late (X_v = {xmin})")
+        self.assertGreater(at(curve, -1.0), 0.5 * clmin, f"{name}: response not growing to X_v = 0")
+        self.assertGreater(curve[-1][1], clmin + 0.3 * abs(clmin), f"{name}: no recovery after X_v = 0")
+        return clmin
+
+    def test_lift_response_sign_and_timing(self):
+        with ofcase.workdir("bvi-naca0012") as tmp:
+            # setupFields, analyse and the mesh script are the case's own
+            case = os.path.join(tmp, "bvi-naca0012")
+            shutil.copytree(CASE, case, ignore=shutil.ignore_patterns(
+                "runs", "*.png", "lift.csv", "results.*", "__pycache__"))
+            ofcase.run(case, "./Allrun", "--short", log="Allrun", timeout=600)
+            print()
+            stock = self.check_response(lift(case, "stock-test"), "stock-test")
+            vpm = self.check_response(lift(case, "vpm-test"), "vpm-test")
+            self.assertLessEqual(vpm, stock, "the coupled response is weaker than stock's")
+
+
+if __name__ == "__main__":
+    unittest.main()
