@@ -174,6 +174,38 @@ class Stability(unittest.TestCase):
                 if name == "many-particles" and kind == "stable":
                     self.assertGreater(info["particles"], 90000)
 
+    def test_a_blow_up_stops_with_the_field_cell_and_last_good_time(self):
+        """Inlet data that jump to 1e4 m/s from t = 0.2 on (a broken boundary file): the
+        step that takes them in must stop the run, naming U (or Utilde), the cell, the time
+        and the last time written (0.1), and write nothing of that step."""
+        run = ofcase.copy_case(self.base, os.path.join(self.tmp, "blow-up"))
+        ofcase.write_file(run, "constant/vpmProperties.toml",
+                          VORTEX.format(spacing=0.03, x=0, y=0, gamma=0.5, rc=0.1))
+        ofcase.set_entry(run, "system/controlDict", "endTime", "0.5")
+        ofcase.set_entry(run, "system/controlDict", "writeInterval", "3")
+        inlet = os.path.join(run, "constant", "boundaryData", "inlet")
+        for name in os.listdir(inlet):
+            if name != "points" and float(name) >= 0.2 - 1e-9:
+                path = os.path.join(inlet, name, "U")
+                with open(path) as f:
+                    text = f.read()
+                text = re.sub(r"\(([-0-9.e]+) ([-0-9.e]+) 0\)",
+                              lambda m: "(%g %s 0)" % (1e4 * float(m.group(1)), m.group(2)), text)
+                with open(path, "w") as f:
+                    f.write(text)
+        log = ofcase.run(run, "vpmPisoFoam", log="vpmPisoFoam", timeout=300, check=False)
+        with open(log) as f:
+            text = f.read()
+        self.assertNotEqual(ofcase.last_returncode, 0)
+        kind, info = outcome(ofcase.last_returncode, text)
+        self.results.append(("blow-up (inlet data x 1e4 from t = 0.2)", kind, info, 0.0))
+        self.assertEqual(kind, "stopped")
+        self.assertRegex(info["cause"], r"(U|Utilde) in cell \d+ at \(")
+        self.assertIn("beyond the blow-up bound", info["cause"])
+        self.assertIn("last good time written: 0.1", info["cause"])
+        written = ofcase.time_dirs(run, include_zero=False)
+        self.assertEqual(written, ["0.1"], "nothing of the bad step is written")
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
