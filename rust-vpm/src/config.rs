@@ -332,6 +332,13 @@ pub struct SeedingConfig {
     /// u_ref (m/s) of Eq. 26, if given: the run stops unless h = u_ref Δt within 1%.
     #[serde(default)]
     pub u_ref: Option<f64>,
+    /// Divide the vorticity each new line solves for by Σ_{k≥0} exp(−k²h²/(2σ²)), the
+    /// overlap of the lines already seeded downstream (`crate::seeding::row_overlap`):
+    /// without it, in a steady stream at u_ref whose lines the mesh resolves, the particles
+    /// settle at Σ_all/Σ_{k≥0} times the vorticity (1.67 at β = 0.5) and the mesh keeps the
+    /// negative rest. Off by default.
+    #[serde(default)]
+    pub overlap_correction: bool,
 }
 
 fn one_step() -> usize {

@@ -190,6 +190,20 @@ pub struct Seeder {
     seeded_total: usize,
     /// Circulation (m²/s) seeded in total.
     gamma_total: f64,
+    /// What the vorticity a new line solves for is divided by: [`row_overlap`] with
+    /// `overlap_correction`, else 1.
+    overlap: f64,
+}
+
+/// Σ_{k≥0} exp(−k²h²/(2σ²)): at a point of a new seeding line, the field of that line and
+/// of the lines seeded before it (k h downstream in a stream at u_ref), per unit of the
+/// line's own. A steady stream of vorticity ω crossing the line is carried exactly
+/// (Γ = ω h²) when each line solves A Γ = ω̃ / row_overlap: ω̃ at the line is then
+/// ω (1 − (Σ₀ − 1)/Σ_all), and Σ_all = 2Σ₀ − 1 (lines on both sides) gives Γ = ω h².
+/// Without the division the particles settle at Σ_all/Σ₀ ω and the mesh at the negative
+/// difference (the transfer removes every line's field from ω̃ everywhere).
+pub fn row_overlap(h: f64, sigma: f64) -> f64 {
+    (0..200).map(|k| (-((k as f64 * h).powi(2)) / (2.0 * sigma * sigma)).exp()).take_while(|&c| c > 1e-16).sum()
 }
 
 impl Seeder {
@@ -251,7 +265,9 @@ impl Seeder {
         let bx: Vec<f64> = band.iter().map(|&i| cells_x[i]).collect();
         let by: Vec<f64> = band.iter().map(|&i| cells_y[i]).collect();
         let idw = Idw::new(&bx, &by, &vec![0.0; band.len()], config.idw_power, config.neighbours)?;
+        let overlap = if config.overlap_correction { row_overlap(h, sigma) } else { 1.0 };
         Ok(Seeder {
+            overlap,
             config,
             sigma,
             x,
@@ -343,11 +359,12 @@ impl Seeder {
                 i += 1;
             }
             let run = start..i;
+            let target: Vec<f64> = omega[run.clone()].iter().map(|w| w / self.overlap).collect();
             let gamma = line_strengths(
                 &self.x[run.clone()],
                 &self.y[run.clone()],
                 self.sigma,
-                &omega[run.clone()],
+                &target,
                 self.config.dissipation,
             )?;
             out.x.extend_from_slice(&self.x[run.clone()]);
@@ -533,6 +550,14 @@ mod tests {
         }
         let n = cx.len();
         (cx, cy, vec![d; n])
+    }
+
+    /// Σ_{k≥0} exp(−k²β²/2): 3.0 at β = 0.5 (σ = 2h), 1.75 at β = 1; 1 without overlap.
+    #[test]
+    fn row_overlap_sums_the_lines_downstream() {
+        assert!((row_overlap(0.01, 0.02) - 3.0066).abs() < 1e-3, "{}", row_overlap(0.01, 0.02));
+        assert!((row_overlap(0.02, 0.02) - 1.7535).abs() < 1e-3);
+        assert!((row_overlap(1.0, 0.01) - 1.0).abs() < 1e-12);
     }
 
     fn config(line: [[f64; 2]; 2]) -> SeedingConfig {

@@ -1,0 +1,115 @@
+"""This scene's part of the project report (scripts/report.py; schema: docs/report.md).
+
+The variants and their measures come from this case's results.csv, written by ./analyse
+(which ./Allrun runs). When runs/ holds runs that results.csv does not cover, or that are
+newer than it, ./analyse is run again over all of runs/ into a temporary folder (seconds)
+and the report says so; this folder's results.csv is left alone.
+
+Primary error: the loss of the peak total vorticity 3 c downstream of the seeding line
+against the vortex's own initial peak, |1 - peak3c / (Gamma/(pi r_c^2))|. The issue's
+measure, the peak against stock on the fine mesh, is in the table too, but it is zero for
+the stock fine run itself and so cannot be the log-log curve's error; the vortex's own
+peak is an absolute reference (nu = 1e-5 spreads the core by 2% in r_c^2 over the run).
+"""
+
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RUNS = os.path.join(HERE, "runs")
+
+TITLE = "NACA 0021 with a passing vortex, seeded onto particles (incompressible)"
+DESCRIPTION = ("A Lamb-Oseen vortex (Γ = 0.2 m²/s, r_c = 0.1 c) put into the initial field "
+               "0.6 c upstream of a NACA 0021 at zero incidence (slip wall, U∞ = 1, "
+               "ν = 1e-5) passes 3.4 core radii below it; stock pisoFoam on a coarse and a "
+               "fine H-grid, vpmPisoFoam on the coarse one seeding particles on a line "
+               "0.3 c behind the trailing edge (β = 0.5, every step, conditional). Peak "
+               "total |ω_z| 3 c downstream of the line (`cases/naca0021-seeding/README.md`).")
+MEASURES = [
+    dict(key="peak_loss", label="peak 3c loss vs the initial peak", fmt="%.3f", better="lower"),
+    dict(key="peak_vs_fine", label="peak 3c / stock fine", fmt="%.3f", better="one"),
+    dict(key="circ_drift", label="circulation drift through seeding", fmt="%.1e", better="lower"),
+]
+PRIMARY = "peak_loss"
+FIELD = "vorticity"
+FIELD_LABEL = "ω_z (1/s)"
+
+_notes = []
+
+
+class NoResults(Exception):
+    pass
+
+
+def _read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _runs():
+    if not os.path.isdir(RUNS):
+        return {}
+    return {d: os.path.join(RUNS, d) for d in sorted(os.listdir(RUNS))
+            if os.path.isfile(os.path.join(RUNS, d, "wallTime"))
+            and os.path.isfile(os.path.join(RUNS, d, "vortex.json"))
+            and not d.endswith("-test")}
+
+
+def _rows():
+    res = os.path.join(HERE, "results.csv")
+    runs = _runs()
+    rows = [r for r in _read(res) if not r["variant"].endswith("-test")] if os.path.isfile(res) else []
+    have = {r["variant"] for r in rows}
+    stale = [n for n, d in runs.items() if n not in have or
+             os.path.getmtime(os.path.join(d, "wallTime")) > os.path.getmtime(res)]
+    if not stale:
+        if not rows:
+            raise NoResults("no results.csv and no runs (run cases/naca0021-seeding/Allrun)")
+        return rows
+    with tempfile.TemporaryDirectory(prefix="vpm-report-naca0021-") as tmp:
+        p = subprocess.run([sys.executable, os.path.join(HERE, "analyse"), "--out", tmp,
+                            "--no-pictures"] + list(runs.values()),
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if p.returncode != 0:
+            raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
+        _notes.append("results.csv did not cover " + ", ".join(stale) + ": the table comes "
+                      "from `./analyse` rerun over every run in runs/.")
+        return _read(os.path.join(tmp, "results.csv"))
+
+
+def _num(r, k):
+    return float(r[k]) if r.get(k) not in (None, "") else None
+
+
+def variants():
+    del _notes[:]
+    out = []
+    for r in _rows():
+        name = r["variant"]
+        run = os.path.join(RUNS, name)
+        peak, peak0 = _num(r, "peak3c_max"), _num(r, "peak0")
+        vs = _num(r, "peak3c_vs_fine")
+        out.append(dict(
+            name=name, kind=r["kind"], cells=int(r["cells"]), wall_s=_num(r, "wall_s"),
+            time=_num(r, "peak3c_t"), case_dir=run if os.path.isdir(run) else None,
+            label="%s mesh" % r["mesh"],
+            peak_loss=abs(1.0 - peak / peak0) if peak is not None and peak0 else None,
+            peak_vs_fine=None if vs is None else 1.0 + vs,
+            circ_drift=_num(r, "circ_drift_seeding")))
+    return out
+
+
+def notes():
+    return list(_notes) + [
+        "Each variant is drawn at the written time of its largest peak in the window "
+        "x ∈ [3.8, 4.8] (every 0.25 s). Circulation drift: mesh plus particles over "
+        "x ∈ [-2, 7], y ∈ [-2, -0.2], its largest change from the last written time before "
+        "the coupled run's first seeding (1.5 s) to the first after its last (2.25 s), "
+        "relative, the same interval for every run."]
+
+
+def view(v):
+    return (3.3, 5.3, -1.1, 0.2)
