@@ -189,10 +189,11 @@ def main():
         if s["status"] in ("ok", "error"):
             L += [s["section"]]
     # The stability suite's section (tests/stability/test_stability.py writes it)
-    stability = os.path.join(pic_root, "stability", "section.md")
-    if os.path.isfile(stability):
-        with open(stability) as f:
-            L += [f.read()]
+    for part in ("section.md", "bvi-section.md"):
+        stability = os.path.join(pic_root, "stability", part)
+        if os.path.isfile(stability):
+            with open(stability) as f:
+                L += [f.read()]
     report = os.path.join(out, "REPORT.md")
     with open(report, "w") as f:
         f.write("\n".join(L).rstrip() + "\n")

@@ -1081,6 +1081,32 @@ void Foam::splitVelocity::checkField
 }
 
 
+void Foam::splitVelocity::checkEnergy
+(
+    const volScalarField& he,
+    const volScalarField& heAtOneKelvin
+) const
+{
+    forAll(he, celli)
+    {
+        if (std::isfinite(he[celli]) && he[celli] > heAtOneKelvin[celli])
+        {
+            continue;
+        }
+        const Time& runTime = mesh_.time();
+        FatalErrorInFunction
+            << "time " << runTime.timeName() << " (step " << runTime.timeIndex() << "): "
+            << he.name() << " in cell " << celli << " at " << mesh_.C()[celli] << " is "
+            << (std::isfinite(he[celli]) ? "below its value at T = 1 K" : "not finite")
+            << " (" << he.name() << " = " << he[celli] << ", at 1 K " << heAtOneKelvin[celli]
+            << "): the temperature would be negative. The fields of this step are not"
+            << " written; last good time written: "
+            << (lastWrite_.empty() ? word("none (only the start)") : lastWrite_)
+            << exit(FatalError);
+    }
+}
+
+
 void Foam::splitVelocity::checkHealth() const
 {
     // The first bad step stops the run, naming the field, the cell and where; nothing of

@@ -172,8 +172,7 @@ class splitVelocity
         //  the bound
         void checkField(const word& name, const scalarField& magnitude, const scalar bound) const;
 
-        //- The per-step health check of U, Utilde, p (and rho)
-        void checkHealth() const;
+
 
         //- Patch field types of u~ from those of u (FatalError for unsupported ones)
         wordList UtildePatchTypes();
@@ -231,6 +230,14 @@ public:
         {
             return vpm_ != nullptr;
         }
+
+        //- The per-step health check of U, Utilde, p (and rho)
+        void checkHealth() const;
+
+        //- Compressible, after the energy equation: stop, naming the cell, where he is
+        //  not finite or below its value at T = 1 K (before the thermo turns it into a
+        //  negative temperature without saying where)
+        void checkEnergy(const volScalarField& he, const volScalarField& heAtOneKelvin) const;
 
         //- Compressible: is the energy source on ([sources] energy)?
         bool energySourceOn() const

@@ -48,5 +48,16 @@
 
     fvOptions.correct(he);
 
+    // Split velocity: a cell whose energy would give a negative temperature stops the
+    // run here, named (the thermo would only say "negative temperature")
+    if (vpm.active())
+    {
+        vpm.checkEnergy
+        (
+            he,
+            thermo.he(p, 0*thermo.T() + dimensionedScalar("T1", dimTemperature, 1.0))()
+        );
+    }
+
     thermo.correct();
 }

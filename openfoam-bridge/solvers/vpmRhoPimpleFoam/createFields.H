@@ -110,8 +110,8 @@ const bool vpmGaussGradp = (splitPressureGradient == "gauss");
 // Split velocity: the u^.grad(p) of the energy source (e form only; PIMPLE
 // splitPressureWork). "cell" (default): the cell-centred product. "flux":
 // div(phiHat, p), which cancels the u^ part of the e equation's div(phiv,p) face by
-// face; at the BVI leading edge (grad p ~ 1e7 Pa/m) the cell form left an
-// imbalance of tens of K per step (cases/bvi-naca0012/README.md).
+// face (grad p ~ 1e7 Pa/m at the BVI leading edge; there it delayed, but did not
+// prevent, the coupled run's divergence: cases/bvi-naca0012/README.md).
 const word splitPressureWork
 (
     pimple.dict().lookupOrDefault<word>("splitPressureWork", "cell")

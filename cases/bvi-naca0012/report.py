@@ -1,0 +1,137 @@
+"""This scene's part of the project report (scripts/report.py; schema: docs/report.md).
+
+The variants and their measures come from this case's results.csv, written by ./analyse
+(which ./Allrun runs). When runs/ holds runs that results.csv does not cover, or that are
+newer, ./analyse is run again over all of runs/ into a temporary folder (no pictures,
+seconds) and that table is used, as ../compressible-vortex/report.py does.
+
+Primary error: the lift error against stock rhoPimpleFoam on the fine mesh, max |ΔC_l −
+ΔC_l(stock fine)| for the vortex at X_v in [−2, 2] chords. Stock fine is the reference
+(its error is not plotted). A run that stopped before X_v = 2 has no lift error.
+"""
+
+import csv
+import os
+import subprocess
+import sys
+import tempfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+RUNS = os.path.join(HERE, "runs")
+U = 272.25
+
+TITLE = "Blade-vortex interaction, NACA 0012, M 0.8"
+DESCRIPTION = ("A Scully vortex (Γ/(U∞c) = −0.2, r_c = 0.05c) carried at M∞ = 0.8 from 5c "
+               "upstream, 0.26c below the chord line, past a NACA 0012 at zero incidence "
+               "(Euler; `--rans`: Re 3.6e6, Spalart–Allmaras). Stock rhoPimpleFoam on a coarse "
+               "and a fine H-grid (refined along the vortex path) against vpmRhoPimpleFoam, the "
+               "vortex on particles, on the coarse one. Lift error against stock fine for the "
+               "vortex between 2c upstream and 2c downstream of the leading edge "
+               "(`cases/bvi-naca0012/README.md`).")
+MEASURES = [
+    dict(key="lift_error", label="lift error vs stock fine (max abs ΔC_l diff.)", fmt="%.4f", better="lower"),
+    dict(key="peak_dcl", label="peak ΔC_l (X_v in [−2, 2])", fmt="%.4f", better="one"),
+    dict(key="peak_ratio", label="peak ΔC_l / fine", fmt="%.3f", better="one"),
+]
+PRIMARY = "lift_error"
+FIELD = "vorticity"
+FIELD_LABEL = "ω_z (1/s)"
+
+_notes = []
+
+
+class NoResults(Exception):
+    pass
+
+
+def _read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def _runs():
+    if not os.path.isdir(RUNS):
+        return {}
+    return {d: os.path.join(RUNS, d) for d in sorted(os.listdir(RUNS))
+            if os.path.isfile(os.path.join(RUNS, d, "wallTime"))
+            and not d.startswith(("precursor-", "mesh-"))}
+
+
+def _rows():
+    res = os.path.join(HERE, "results.csv")
+    runs = _runs()
+    rows = _read(res) if os.path.isfile(res) else []
+    have = {r["variant"] for r in rows}
+    stale = [n for n, d in runs.items() if n not in have or
+             os.path.getmtime(os.path.join(d, "wallTime")) > os.path.getmtime(res)]
+    if not stale:
+        if not rows:
+            raise NoResults("no results.csv and no runs (run cases/bvi-naca0012/Allrun)")
+        return rows
+    with tempfile.TemporaryDirectory(prefix="vpm-report-bvi-") as tmp:
+        p = subprocess.run([sys.executable, os.path.join(HERE, "analyse"), "--out", tmp,
+                            "--no-pictures"] + list(runs.values()),
+                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+        if p.returncode != 0:
+            raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
+        _notes.append("results.csv did not cover " + ", ".join(stale) + ": the table comes "
+                      "from `./analyse` rerun over every run in runs/.")
+        return _read(os.path.join(tmp, "results.csv"))
+
+
+def _f(r, k):
+    v = r.get(k)
+    return float(v) if v not in (None, "") else None
+
+
+def variants():
+    del _notes[:]
+    out = []
+    for r in _rows():
+        name = r["variant"]
+        if name.endswith("-test"):
+            continue
+        kind = "coupled" if "vpm-" in name else "stock"
+        run = os.path.join(RUNS, name)
+        x0 = -5.0
+        if os.path.isfile(os.path.join(run, "vortex.toml")):
+            import re
+            m = re.search(r"^x\s*=\s*([-+0-9.eE]+)", open(os.path.join(run, "vortex.toml")).read(), re.M)
+            if m:
+                x0 = float(m.group(1))
+        err = _f(r, "max_dcl_err")
+        if r.get("complete") != "True":
+            _notes.append("**%s stopped at X_v = %s** (did not run to completion); its lift "
+                          "error is over the part of X_v in [−2, 2] it covered, its wall time "
+                          "that of the part it ran." % (name, r.get("xv_end") or "?"))
+            if err is None and kind == "coupled":
+                err = _f(r, "max_dcl_err_partial")
+        if kind == "coupled" and err is None:
+            _notes.append("%s is not shown: no lift error (no stock fine run of its model)."
+                          % name)
+            continue
+        out.append(dict(name=name, kind=kind, cells=int(r["cells"]) if r.get("cells") else None,
+                        wall_s=_f(r, "wall_s"), time=(0.0 - x0) / U,
+                        case_dir=run if os.path.isdir(run) else None,
+                        label=name.replace("rans-", "RANS ").replace("-", " "),
+                        lift_error=err, peak_dcl=_f(r, "peak_dcl"),
+                        peak_ratio=_f(r, "peak_ratio_to_fine")))
+    if not out:
+        raise NoResults("no BVI runs in results.csv")
+    return out
+
+
+def notes():
+    return list(_notes) + ["ΔC_l = C_l: the meshes are symmetric about the chord line, and "
+                           "the precursor without the vortex has |C_l| < 1e-4. Pictures at "
+                           "X_v = 0 (the vortex under the leading edge)."]
+
+
+def view(v):
+    return (-1.0, 2.0, -0.8, 0.6)
+
+
+def pictures(vs):
+    names = [v["name"] for v in vs]
+    want = [n for n in ("stock-coarse", "stock-fine", "vpm-coarse") if n in names]
+    return want or names[:3]
