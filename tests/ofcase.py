@@ -105,6 +105,14 @@ class CommandFailed(AssertionError):
 last_returncode = None  # of the last run(): an int, or a string for a timeout
 
 
+def copy_sibling_cases(tmp, *names):
+    """Copy cases/<name> (without runs/) into tmp for a case that borrows their scripts
+    (foamfields.py, vortexcore.py, setupFields) through ../<name>."""
+    for name in names:
+        shutil.copytree(os.path.join(REPO, "cases", name), os.path.join(tmp, name),
+                        ignore=shutil.ignore_patterns("runs", "__pycache__", "*.png"))
+
+
 def run(case, *cmd, log=None, timeout=300, env=None, check=True):
     """Run cmd in the case folder with the OpenFOAM environment; stdout+stderr go to
     case/log.<name> (name: log, or the application; 'mpirun -np 2 app' gives app.parallel).

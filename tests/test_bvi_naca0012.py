@@ -66,6 +66,7 @@ class BviShort(unittest.TestCase):
         tmp = cls._tmp.__enter__()
         # setupFields, analyse and the mesh script are the case's own
         cls.case = os.path.join(tmp, "bvi-naca0012")
+        ofcase.copy_sibling_cases(tmp, "convected-vortex", "compressible-vortex")
         shutil.copytree(CASE, cls.case, ignore=shutil.ignore_patterns(
             "runs", "*.png", "lift.csv", "results.*", "__pycache__"))
         # Allrun exits non-zero when a solver stops; the histories say how far it got
