@@ -50,6 +50,8 @@ int vpm_counters(const VpmSolver* solver, char* buf, size_t len);
 int vpm_particle_count(const VpmSolver* solver, size_t* n);
 int vpm_removed_count(const VpmSolver* solver, size_t* n);
 int vpm_remesh_count(const VpmSolver* solver, size_t* n);
+/* Total circulation of the particles, sum of gamma (m^2/s). */
+int vpm_circulation(const VpmSolver* solver, double* gamma);
 /* Seeding from the mesh vorticity (a [seeding] table; docs/coupling.md, "Seeding"):
  * create with all cell centres and sizes (m) -> the band of cells each seeding reads;
  * vpm_seed takes omega~ (1/s) at the band's cells, adds the new particles and returns

@@ -1136,16 +1136,8 @@ void Foam::splitVelocity::report() const
     // Invariants: circulation (particles, mesh curl u~, total), kinetic energy
     // 1/2 sum |u|^2 V (times rho compressible), per unit depth
     const scalar depth = mesh_.bounds().span().z();
-    std::vector<double> px(n), py(n), pg(n), ps(n);
-    if (n > 0)
-    {
-        check(vpm_get_particles(vpm_, n, px.data(), py.data(), pg.data(), ps.data()), "particles");
-    }
-    scalar gammaParticles = 0;
-    for (const double g : pg)
-    {
-        gammaParticles += g;
-    }
+    double gammaParticles = 0;
+    check(vpm_circulation(vpm_, &gammaParticles), "circulation");
     const scalar gammaMesh =
         gSum(fvc::curl(*UtildePtr_)().primitiveField().component(vector::Z)*mesh_.V().field())
        /depth;

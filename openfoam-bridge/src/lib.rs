@@ -376,6 +376,15 @@ pub extern "C" fn vpm_removed_count(solver: *const VpmSolver, n: *mut usize) -> 
     })
 }
 
+/// Total circulation of the particles, sum of Gamma (m²/s).
+#[no_mangle]
+pub extern "C" fn vpm_circulation(solver: *const VpmSolver, gamma: *mut f64) -> c_int {
+    guard("vpm_circulation", || {
+        *arg_mut(gamma, "gamma")? = arg(solver, "solver")?.coupler.particles().total_circulation();
+        Ok(())
+    })
+}
+
 /// Number of remeshes so far.
 #[no_mangle]
 pub extern "C" fn vpm_remesh_count(solver: *const VpmSolver, n: *mut usize) -> c_int {
