@@ -2,8 +2,7 @@
 # Install Debian's OpenFOAM v1912 and what it takes to compile applications against it
 # (Debian ships no headers and no wmake): the source package's src/ and wmake/ under
 # $VPM_OPENFOAM_SRC (default /opt/vpm/openfoam-src), with lnInclude folders for the
-# libraries the vpm solvers use, and gmsh (the BVI case meshes its airfoil with it).
-# Idempotent: a second run only checks.
+# libraries the vpm solvers use. Idempotent: a second run only checks.
 set -euo pipefail
 
 SRC_ROOT=${VPM_OPENFOAM_SRC:-/opt/vpm/openfoam-src}
@@ -13,7 +12,7 @@ SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 
 need=()
-for p in openfoam openfoam-examples openmpi-bin g++ make bzip2 xz-utils dpkg-dev python3 gmsh; do
+for p in openfoam openfoam-examples openmpi-bin g++ make bzip2 xz-utils dpkg-dev python3; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
 done
 if [ ${#need[@]} -gt 0 ]; then
