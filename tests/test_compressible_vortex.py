@@ -10,6 +10,7 @@ it. Conservation (the paper's Section II.C.2): the change of total mass and tota
 the domain must balance the boundary fluxes every step to the level stock rhoPimpleFoam
 reaches on the same case (within 3x of stock's worst step; both are set by the solver
 tolerances). The long run (50 core radii) is ./Allrun in the case: see its README.
+A restart from a written time reproduces the straight run to round-off.
 """
 
 import csv
@@ -72,6 +73,59 @@ class CompressibleVortexShort(unittest.TestCase):
                 self.assertTrue(os.path.isfile(os.path.join(
                     case, "runs", "vpm-h0.1", ofcase.time_dirs(
                         os.path.join(case, "runs", "vpm-h0.1"))[-1], field)), field)
+
+
+class Restart(unittest.TestCase):
+    def restart_drift(self, case, variant, solver):
+        """Run 30 steps straight through, writing at step 15 with 17 digits (values and
+        time names); restart a copy from step 15; return max |straight - restarted| /
+        max |straight| at step 30 for U, T, p, rho."""
+        ofcase.run(case, "./Allrun", "--only", variant, "--distance", "1.0", "--no-analyse",
+                   log=f"Allrun.{variant}", timeout=300)
+        straight = os.path.join(case, "runs", variant)
+        for t in ofcase.time_dirs(straight, include_zero=False):
+            ofcase.shutil.rmtree(os.path.join(straight, t))
+        for key, value in (("writePrecision", "17"), ("timePrecision", "17"),
+                           ("writeInterval", "15"), ("startFrom", "latestTime")):
+            ofcase.set_entry(straight, "system/controlDict", key, value)
+        ofcase.run(straight, solver, log=solver, timeout=300)
+        mid, last = ofcase.time_dirs(straight, include_zero=False)
+        restarted = ofcase.copy_case(straight, os.path.join(case, "runs", variant + "-restarted"))
+        ofcase.shutil.rmtree(os.path.join(restarted, last))
+        log = ofcase.run(restarted, solver, log=solver + ".restart", timeout=300)
+        n = ofcase.n_cells(straight)
+        drift = {}
+        for field in ("U", "T", "p", "rho"):
+            a = ofcase.read_field(os.path.join(straight, last, field), n).internal
+            b = ofcase.read_field(os.path.join(restarted, last, field), n).internal
+            if isinstance(a[0], (tuple, list)):
+                a = [x for v in a for x in v]
+                b = [x for v in b for x in v]
+            drift[field] = max(abs(x - y) for x, y in zip(a, b)) / max(abs(x) for x in a)
+        with open(log) as f:
+            return drift, f.read()
+
+    def test_restart_reproduces_the_uninterrupted_run(self):
+        """vpmRhoPimpleFoam writes he, K and dpdt with their old times besides Utilde,
+        phiTilde (and _0), the particles and vpmState.toml, and reads them back: a restart
+        at step 15 of 30 must give U, T, p, rho at step 30 to round-off (<= 1e-12 of their
+        maximum; measured 5e-15). Stock rhoPimpleFoam, which rebuilds he from T and K from
+        U without old times, drifts by ~1e-4 on the same case (printed for comparison)."""
+        with ofcase.workdir("compressible-vortex-restart") as tmp:
+            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
+                             os.path.join(tmp, "convected-vortex"))
+            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            stock, _ = self.restart_drift(case, "stock-h0.1", "rhoPimpleFoam")
+            vpm, log = self.restart_drift(case, "vpm-h0.1", "vpmRhoPimpleFoam")
+            for field in vpm:
+                print(f"\n  restart at step 15, step 30: max |{field} straight - restarted|/max:"
+                      f" coupled {vpm[field]:.1e}, stock {stock[field]:.1e}", end="")
+            for what in ("particles read from", "Utilde and phiTilde read from",
+                         "h and its old time read from", "K and its old time read from",
+                         "dpdt read from"):
+                self.assertIn(what, log)
+            for field, d in vpm.items():
+                self.assertLessEqual(d, 1e-12, field)
 
 
 if __name__ == "__main__":

@@ -584,6 +584,7 @@ Foam::splitVelocity::splitVelocity
     energySource_(false),
     particleOutput_(true),
     segmentSet_(0),
+    restarted_(false),
     stepLibraryTime_(0),
     totalLibraryTime_(0),
     phaseTime_(Zero),
@@ -662,13 +663,13 @@ Foam::splitVelocity::splitVelocity
         IOobject::MUST_READ,
         IOobject::AUTO_WRITE
     );
-    const bool restartTilde =
+    restarted_ =
         UtildeIO.typeHeaderOk<volVectorField>(true)
      && IOobject
         (
             "phiTilde", runTime.timeName(), mesh_, IOobject::MUST_READ
         ).typeHeaderOk<surfaceScalarField>(true);
-    if (restartTilde)
+    if (restarted_)
     {
         UtildePtr_.reset(new volVectorField(UtildeIO, mesh_));
     }
@@ -782,7 +783,7 @@ Foam::splitVelocity::splitVelocity
     // first advance)
     evaluate(runTime.value(), false);
     volVectorField& Ut = *UtildePtr_;
-    if (restartTilde)
+    if (restarted_)
     {
         Info<< "splitVelocity: Utilde and phiTilde read from " << runTime.timeName()
             << endl;
@@ -1077,6 +1078,52 @@ void Foam::splitVelocity::checkField
             << "The fields of this step are not written; last good time written: "
             << (lastWrite_.empty() ? word("none (only the start)") : lastWrite_)
             << exit(FatalError);
+    }
+}
+
+
+void Foam::splitVelocity::restartEnergy
+(
+    volScalarField& he,
+    volScalarField& K,
+    volScalarField* dpdt
+) const
+{
+    // he and K enter the energy equation through ddt (backward needs two old levels),
+    // and the h form also through dpdt, which the solver computes at the end of a step
+    // and uses in the next. The thermo rebuilds he from T, the solver K from Utilde and
+    // dpdt from p, without their old times: a restart would drift from the straight
+    // run by ~1e-4 (stock rhoPimpleFoam restarts with the same drift). So they are
+    // written (with their old time, <name>_0, once a second level exists) and read
+    // back. Only the values inside: the patches follow T (he), Utilde (K) and p (dpdt).
+    const Time& runTime = mesh_.time();
+    for (volScalarField* field : {&he, &K, dpdt})
+    {
+        if (!field)
+        {
+            continue;
+        }
+        field->writeOpt() = IOobject::AUTO_WRITE;
+        IOobject io
+        (
+            field->name(), runTime.timeName(), mesh_,
+            IOobject::MUST_READ, IOobject::NO_WRITE, false
+        );
+        if (!io.typeHeaderOk<volScalarField>(true))
+        {
+            continue;
+        }
+        const volScalarField stored(io, mesh_);
+        field->primitiveFieldRef() = stored.primitiveField();
+        if (stored.nOldTimes())
+        {
+            field->oldTime().primitiveFieldRef() = stored.oldTime().primitiveField();
+            // The second level, shifted in at the first step as in the straight run
+            field->oldTime().oldTime();
+        }
+        Info<< "splitVelocity: " << field->name()
+            << (stored.nOldTimes() ? " and its old time" : "") << " read from "
+            << runTime.timeName() << endl;
     }
 }
 

@@ -132,6 +132,9 @@ class splitVelocity
         labelList segmentPatch_;
         labelList segmentFace_;
 
+        //- Started from a time this solver wrote (Utilde and phiTilde read)?
+        bool restarted_;
+
         //- Patches whose velocity condition is a slip or symmetry one
         labelList slipPatches_;
 
@@ -231,6 +234,12 @@ public:
             return vpm_ != nullptr;
         }
 
+        //- Did the run start from a time this solver wrote (Utilde and phiTilde read)?
+        bool restarted() const
+        {
+            return restarted_;
+        }
+
         //- The per-step health check of U, Utilde, p (and rho)
         void checkHealth() const;
 
@@ -238,6 +247,11 @@ public:
         //  not finite or below its value at T = 1 K (before the thermo turns it into a
         //  negative temperature without saying where)
         void checkEnergy(const volScalarField& he, const volScalarField& heAtOneKelvin) const;
+
+        //- Compressible, at the start: he, K (and dpdt, when the h form uses it) are
+        //  written with their old times and, on a restart from a time that has them,
+        //  read back, so that the restart reproduces the straight run
+        void restartEnergy(volScalarField& he, volScalarField& K, volScalarField* dpdt) const;
 
         //- Compressible: is the energy source on ([sources] energy)?
         bool energySourceOn() const

@@ -82,9 +82,15 @@ if (vpm.active())
             << "the split-velocity method needs a static mesh and real time"
             << " stepping (no LTS)" << exit(FatalError);
     }
-    // phi is the total mass flux; K the kinetic energy of Utilde (split energy form)
-    phi = vpm.phiTilde() + fvc::interpolate(rho)*vpm.phiHat();
+    // phi is the total mass flux (as written, on a restart: phiTilde was taken from it
+    // with the density of the last pressure corrector); K the kinetic energy of Utilde
+    // (split energy form)
+    if (!vpm.restarted())
+    {
+        phi = vpm.phiTilde() + fvc::interpolate(rho)*vpm.phiHat();
+    }
     K = 0.5*magSqr(vpm.Utilde());
+    vpm.restartEnergy(thermo.he(), K, thermo.dpdt() ? &dpdt : nullptr);
 }
 
 // Split velocity: how the pressure force enters the cell-centred Utilde (PIMPLE
