@@ -26,7 +26,8 @@ DESCRIPTION = ("A Lamb-Oseen vortex (Γ = 0.2 m²/s, r_c = 0.1 c) put into the i
                "0.6 c upstream of a NACA 0021 at zero incidence (slip wall, U∞ = 1, "
                "ν = 1e-5) passes 3.4 core radii below it; stock pisoFoam on a coarse and a "
                "fine H-grid, vpmPisoFoam on the coarse one seeding particles on a line "
-               "0.3 c behind the trailing edge (β = 0.5, every step, conditional). Peak "
+               "0.3 c behind the trailing edge (β = 0.5, every step, conditional; and every "
+               "other step with particles twice as far apart, vpm-coarse-every2). Peak "
                "total |ω_z| 3 c downstream of the line (`cases/naca0021-seeding/README.md`).")
 MEASURES = [
     dict(key="peak_loss", label="peak 3c loss vs the initial peak", fmt="%.3f", better="lower"),
@@ -95,7 +96,8 @@ def variants():
         out.append(dict(
             name=name, kind=r["kind"], cells=int(r["cells"]), wall_s=_num(r, "wall_s"),
             time=_num(r, "peak3c_t"), case_dir=run if os.path.isdir(run) else None,
-            label="%s mesh" % r["mesh"],
+            label="%s mesh" % r["mesh"] + (
+                ", seeding every %s steps" % name.split("-every")[1] if "-every" in name else ""),
             peak_loss=abs(1.0 - peak / peak0) if peak is not None and peak0 else None,
             peak_vs_fine=None if vs is None else 1.0 + vs,
             circ_drift=_num(r, "circ_drift_seeding")))

@@ -329,7 +329,7 @@ pub struct SeedingConfig {
     /// CFD cell centres weighted for each particle, ≥ 1.
     #[serde(default = "eight")]
     pub neighbours: usize,
-    /// u_ref (m/s) of Eq. 26, if given: the run stops unless h = u_ref Δt within 1%.
+    /// u_ref (m/s) of Eq. 26, if given: the run stops unless h = u_ref·every·Δt within 1%.
     #[serde(default)]
     pub u_ref: Option<f64>,
     /// Divide the vorticity each new line solves for by Σ_{k≥0} exp(−k²h²/(2σ²)), the

@@ -317,17 +317,20 @@ impl Seeder {
         step.is_multiple_of(self.config.every)
     }
 
-    /// With `u_ref` given, h must be u_ref Δt (Eq. 26) within 1%.
+    /// With `u_ref` given, h must be u_ref Δt (Eq. 26) within 1%, Δt being the time
+    /// between two seedings (`every` time steps of `dt`): a line seeded every other step
+    /// must cover what crossed it in two steps.
     pub fn check_dt(&self, h: f64, dt: f64) -> Result<()> {
         if let Some(u) = self.config.u_ref {
-            if ((u * dt - h) / h).abs() > 0.01 {
+            let every = self.config.every as f64;
+            if ((u * every * dt - h) / h).abs() > 0.01 {
                 return Err(VpmError::InvalidOption {
                     name: "seeding.u_ref",
                     value: u.to_string(),
                     reason: format!(
-                        "h = u_ref dt (Eq. 26) is {:.6e} m with dt = {dt:e} s, but [particles] spacing is {h:e} m: \
-                         change one of them",
-                        u * dt
+                        "h = u_ref every dt (Eq. 26) is {:.6e} m with every = {every} and dt = {dt:e} s, \
+                         but [particles] spacing is {h:e} m: change one of them",
+                        u * every * dt
                     ),
                 });
             }
@@ -644,5 +647,9 @@ mod tests {
         assert!(sd.check_dt(0.02, 0.02).is_ok());
         let err = sd.check_dt(0.02, 0.01).unwrap_err().to_string();
         assert!(err.contains("Eq. 26"), "{err}");
+        // Seeding every other step: h covers two steps
+        let sd2 = Seeder::new(SeedingConfig { u_ref: Some(1.0), every: 2, ..cfg }, 0.02, 0.04, &cx, &cy, &size).unwrap();
+        assert!(sd2.check_dt(0.02, 0.01).is_ok());
+        assert!(sd2.check_dt(0.02, 0.02).is_err());
     }
 }
