@@ -3,6 +3,7 @@ variants joined as a curve (its extension beyond the stock points dashed, where 
 point needs it), each coupled variant as a distinct marker."""
 
 import math
+import textwrap
 
 import matplotlib
 
@@ -47,7 +48,8 @@ def error_vs_wall(scene, out_png):
     t = sorted({v["time"] for v in scene.variants if v["time"] is not None})
     tl = (" at t = " + "/".join("%g" % x for x in t)) if t else ""
     ax.set_ylabel(scene.primary_label + tl)
-    ax.set_title(scene.title + ": error against wall time", fontsize=10)
+    # long scene titles wrap instead of running off the figure
+    ax.set_title(textwrap.fill(scene.title + ": error against wall time", 70), fontsize=10)
     ax.grid(True, which="both", alpha=0.3)
     if pts or coupled:
         ax.legend(fontsize=8, loc="best")
