@@ -10,14 +10,14 @@ Primary error: the lift error against stock rhoPimpleFoam on the fine mesh, max 
 (its error is not plotted). A run that stopped before X_v = 2 has no lift error.
 """
 
-import csv
 import os
-import subprocess
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
+sys.path.insert(0, os.path.join(HERE, "..", ".."))
+from post import results  # noqa: E402
+from post.scenes import NoResults  # noqa: E402
 U = 272.25
 
 TITLE = "Blade-vortex interaction, NACA 0012, M 0.8"
@@ -40,43 +40,10 @@ FIELD_LABEL = "ω_z (1/s)"
 _notes = []
 
 
-class NoResults(Exception):
-    pass
-
-
-def _read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def _runs():
-    if not os.path.isdir(RUNS):
-        return {}
-    return {d: os.path.join(RUNS, d) for d in sorted(os.listdir(RUNS))
-            if os.path.isfile(os.path.join(RUNS, d, "wallTime"))
-            and not d.startswith(("precursor-", "mesh-"))}
-
-
 def _rows():
-    res = os.path.join(HERE, "results.csv")
-    runs = _runs()
-    rows = _read(res) if os.path.isfile(res) else []
-    have = {r["variant"] for r in rows}
-    stale = [n for n, d in runs.items() if n not in have or
-             os.path.getmtime(os.path.join(d, "wallTime")) > os.path.getmtime(res)]
-    if not stale:
-        if not rows:
-            raise NoResults("no results.csv and no runs (run cases/bvi-naca0012/Allrun)")
-        return rows
-    with tempfile.TemporaryDirectory(prefix="vpm-report-bvi-") as tmp:
-        p = subprocess.run([sys.executable, os.path.join(HERE, "analyse"), "--out", tmp,
-                            "--no-pictures"] + list(runs.values()),
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        if p.returncode != 0:
-            raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
-        _notes.append("results.csv did not cover " + ", ".join(stale) + ": the table comes "
-                      "from `./analyse` rerun over every run in runs/.")
-        return _read(os.path.join(tmp, "results.csv"))
+    """results.csv's rows, or those of a fresh ./analyse over runs/ when it is stale."""
+    runs = results.run_dirs(RUNS, lambda name, d: not name.startswith(("precursor-", "mesh-")))
+    return results.analysed(HERE, runs, analyse_args=["--no-pictures"], notes=_notes)[0]
 
 
 def _f(r, k):

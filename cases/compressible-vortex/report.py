@@ -6,15 +6,14 @@ are newer, ./analyse is run again over all of runs/ into a temporary folder (std
 seconds). The view and the run discovery are those of ../convected-vortex/report.py.
 """
 
-import csv
 import importlib.machinery
 import os
-import subprocess
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
+sys.path.insert(0, os.path.join(HERE, "..", ".."))
+from post import results  # noqa: E402
 _base = importlib.machinery.SourceFileLoader(
     "convected_vortex_report", os.path.join(HERE, "..", "convected-vortex", "report.py")
 ).load_module()
@@ -40,28 +39,9 @@ _notes = []
 
 
 def _analysed():
-    runs = {d: os.path.join(RUNS, d) for d in sorted(os.listdir(RUNS))} if os.path.isdir(RUNS) else {}
-    runs = {n: d for n, d in runs.items() if os.path.isfile(os.path.join(d, "wallTime"))}
-    res = os.path.join(HERE, "results.csv")
-    bal = os.path.join(HERE, "balances.csv")
-    rows = _base._read(res) if os.path.isfile(res) and os.path.isfile(bal) else []
-    have = {r["variant"] for r in rows}
-    stale = [n for n, d in runs.items() if n not in have or
-             os.path.getmtime(os.path.join(d, "wallTime")) > os.path.getmtime(res)]
-    if not stale:
-        if not rows:
-            raise _base.NoResults("no results.csv and no runs (run cases/compressible-vortex/Allrun)")
-        return rows, _base._read(bal)
-    with tempfile.TemporaryDirectory(prefix="vpm-report-cvx-") as tmp:
-        p = subprocess.run([sys.executable, os.path.join(HERE, "analyse"), "--out", tmp]
-                           + list(runs.values()),
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        if p.returncode != 0:
-            raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
-        _notes.append("results.csv did not cover " + ", ".join(stale) + ": the table comes "
-                      "from `./analyse` rerun over every run in runs/.")
-        return (_base._read(os.path.join(tmp, "results.csv")),
-                _base._read(os.path.join(tmp, "balances.csv")))
+    """results.csv and balances.csv, or a fresh ./analyse over runs/ when they are stale."""
+    return results.analysed(HERE, results.run_dirs(RUNS), ("results.csv", "balances.csv"),
+                            notes=_notes)
 
 
 def variants():

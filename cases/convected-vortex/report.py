@@ -7,15 +7,13 @@ covers only the variants it ran), ./analyse is run again over all of runs/ into 
 temporary folder and that table is used; this folder's results.csv is left as it is.
 """
 
-import csv
-import math
 import os
-import subprocess
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
+sys.path.insert(0, os.path.join(HERE, "..", ".."))
+from post import results  # noqa: E402
 
 TITLE = "Convected Lamb-Oseen vortex"
 DESCRIPTION = ("A Lamb-Oseen vortex (Γ = 0.5, r_c = 0.1, ν = 1e-4) carried by the free stream "
@@ -36,54 +34,13 @@ FIELD_LABEL = "ω_z"
 _notes = []
 
 
-class NoResults(Exception):
-    pass
-
-
 def _run_dirs():
-    if not os.path.isdir(RUNS):
-        return {}
-    return {d: os.path.join(RUNS, d) for d in sorted(os.listdir(RUNS))
-            if os.path.isfile(os.path.join(RUNS, d, "system", "controlDict"))
-            and os.path.isfile(os.path.join(RUNS, d, "wallTime"))}
-
-
-def _read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    return results.run_dirs(RUNS, lambda name, d: os.path.isfile(os.path.join(d, "system", "controlDict")))
 
 
 def _rows():
     """results.csv's rows, or those of a fresh ./analyse over runs/ when it is stale."""
-    res = os.path.join(HERE, "results.csv")
-    runs = _run_dirs()
-    rows = _read(res) if os.path.isfile(res) else []
-    have = {r["variant"] for r in rows}
-    missing = [n for n in runs if n not in have]
-    newer = []
-    if rows:
-        t_res = os.path.getmtime(res)
-        newer = [n for n, d in runs.items() if n in have
-                 and os.path.getmtime(os.path.join(d, "wallTime")) > t_res]
-    if not missing and not newer:
-        if not rows:
-            raise NoResults("no results.csv and no runs (run cases/convected-vortex/Allrun)")
-        return rows
-    with tempfile.TemporaryDirectory(prefix="vpm-report-cv-") as tmp:
-        p = subprocess.run([sys.executable, os.path.join(HERE, "analyse"), "--out", tmp,
-                            "--no-plot"] + list(runs.values()),
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        if p.returncode != 0:
-            raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
-        new = _read(os.path.join(tmp, "results.csv"))
-    why = []
-    if missing:
-        why.append("does not cover " + ", ".join(missing))
-    if newer:
-        why.append("is older than the runs of " + ", ".join(newer))
-    _notes.append("This case's results.csv " + " and ".join(why) + " in runs/: the table "
-                  "comes from `./analyse` rerun over every run in runs/.")
-    return new
+    return results.analysed(HERE, _run_dirs(), analyse_args=["--no-plot"], notes=_notes)[0]
 
 
 def _spacing(run):

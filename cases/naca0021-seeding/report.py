@@ -12,14 +12,13 @@ the stock fine run itself and so cannot be the log-log curve's error; the vortex
 peak is an absolute reference (nu = 1e-5 spreads the core by 2% in r_c^2 over the run).
 """
 
-import csv
 import os
-import subprocess
 import sys
-import tempfile
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
+sys.path.insert(0, os.path.join(HERE, "..", ".."))
+from post import results  # noqa: E402
 
 TITLE = "NACA 0021 with a passing vortex, seeded onto particles (incompressible)"
 DESCRIPTION = ("A Lamb-Oseen vortex (Γ = 0.2 m²/s, r_c = 0.1 c) put into the initial field "
@@ -41,44 +40,13 @@ FIELD_LABEL = "ω_z (1/s)"
 _notes = []
 
 
-class NoResults(Exception):
-    pass
-
-
-def _read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
-
-
-def _runs():
-    if not os.path.isdir(RUNS):
-        return {}
-    return {d: os.path.join(RUNS, d) for d in sorted(os.listdir(RUNS))
-            if os.path.isfile(os.path.join(RUNS, d, "wallTime"))
-            and os.path.isfile(os.path.join(RUNS, d, "vortex.json"))
-            and not d.endswith("-test")}
-
-
 def _rows():
-    res = os.path.join(HERE, "results.csv")
-    runs = _runs()
-    rows = [r for r in _read(res) if not r["variant"].endswith("-test")] if os.path.isfile(res) else []
-    have = {r["variant"] for r in rows}
-    stale = [n for n, d in runs.items() if n not in have or
-             os.path.getmtime(os.path.join(d, "wallTime")) > os.path.getmtime(res)]
-    if not stale:
-        if not rows:
-            raise NoResults("no results.csv and no runs (run cases/naca0021-seeding/Allrun)")
-        return rows
-    with tempfile.TemporaryDirectory(prefix="vpm-report-naca0021-") as tmp:
-        p = subprocess.run([sys.executable, os.path.join(HERE, "analyse"), "--out", tmp,
-                            "--no-pictures"] + list(runs.values()),
-                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-        if p.returncode != 0:
-            raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
-        _notes.append("results.csv did not cover " + ", ".join(stale) + ": the table comes "
-                      "from `./analyse` rerun over every run in runs/.")
-        return _read(os.path.join(tmp, "results.csv"))
+    """results.csv's rows (not the test mesh's), or a fresh ./analyse's when it is stale."""
+    runs = results.run_dirs(RUNS, lambda name, d: os.path.isfile(os.path.join(d, "vortex.json"))
+                            and not name.endswith("-test"))
+    return [r for r in results.analysed(HERE, runs, analyse_args=["--no-pictures"],
+                                        notes=_notes)[0]
+            if not r["variant"].endswith("-test")]
 
 
 def _num(r, k):
