@@ -961,6 +961,73 @@ Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
 }
 
 
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
+(
+    const surfaceScalarField& faceForce
+) const
+{
+    // Face force F_f = I_f |S_f| / (n.d) with I_f the line integral of the force along
+    // d (toFaces); each cell takes the A minimising sum_f |S_f|/|d|^2 (A.d - I_f)^2 over
+    // its segments. With d = |d| n this is reconstruct's sum S S/|S| and sum S F/|S|;
+    // at the BVI's H-grid leading edge (non-orthogonality 79 deg, three of a cell's
+    // four normals along x) reconstruct amplified the face force 1e4-fold across them
+    // (1.4e7 N/m3 against rho a = 900; cases/bvi-naca0012/README.md), the segments
+    // span both directions. Faces without a segment (walls, fixed-velocity inlets) say
+    // nothing about A, where reconstruct read them as a zero normal force.
+    const vectorField& C = mesh_.C().primitiveField();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    symmTensorField M(mesh_.nCells(), Zero);
+    vectorField b(mesh_.nCells(), Zero);
+    forAll(nei, facei)
+    {
+        const vector d = C[nei[facei]] - C[own[facei]];
+        const scalar wI =
+            faceForce[facei]/mesh_.nonOrthDeltaCoeffs()[facei]/magSqr(d);
+        const symmTensor wdd = mesh_.magSf()[facei]*sqr(d)/magSqr(d);
+        M[own[facei]] += wdd;
+        M[nei[facei]] += wdd;
+        b[own[facei]] += wI*d;
+        b[nei[facei]] += wI*d;
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (fp.coupled() || !p_.boundaryField()[patchi].fixesValue())
+        {
+            continue;
+        }
+        const labelUList& fc = fp.faceCells();
+        const scalarField& Fp = faceForce.boundaryField()[patchi];
+        forAll(fc, i)
+        {
+            const vector d = fp.Cf()[i] - C[fc[i]];
+            M[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
+            b[fc[i]] += Fp[i]/fp.deltaCoeffs()[i]/magSqr(d)*d;
+        }
+    }
+
+    tmp<volVectorField> tF
+    (
+        new volVectorField
+        (
+            IOobject("vpmCellForce", mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensionedVector(faceForce.dimensions()/dimArea, Zero)
+        )
+    );
+    vectorField& F = tF.ref().primitiveFieldRef();
+    forAll(F, celli)
+    {
+        // One cell thick (2D): the empty direction made invertible, A_z = 0
+        symmTensor m = M[celli];
+        m.zz() += 1;
+        F[celli] = inv(m) & b[celli];
+    }
+    return tF;
+}
+
+
 void Foam::splitVelocity::addHatFlux
 (
     surfaceScalarField& phiHbyA,

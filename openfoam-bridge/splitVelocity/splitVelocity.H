@@ -289,6 +289,14 @@ public:
             const volScalarField& muEff
         ) const;
 
+        //- The cell-centred force of a face force (momentumFaceForce) [kg/m2/s2]:
+        //  the vector whose components along the segments owner -> neighbour best fit
+        //  the face force's line integrals (least squares, weights |S_f|/|d|^2). The
+        //  same as fvc::reconstruct on orthogonal cells off the boundary (walls, with no
+        //  segment, do not count as a zero force); on sliver cells whose face normals
+        //  are nearly parallel it stays bounded, where reconstruct does not
+        tmp<volVectorField> cellForce(const surfaceScalarField& faceForce) const;
+
         //- Compressible: phiHbyA += rho_f phi^, and no total flux through slip and
         //  symmetry patches
         void addHatFlux(surfaceScalarField& phiHbyA, const surfaceScalarField& rhof) const;

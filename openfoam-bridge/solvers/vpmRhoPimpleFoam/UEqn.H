@@ -25,6 +25,15 @@ if (vpm.active())
 {
     vpmForce = vpm.momentumFaceForce(fvc::interpolate(rho), turbulence->muEff());
 }
+// ... and, with splitPressureGradient gauss, on the cell-centred Utilde by the least
+// squares fit of splitVelocity::cellForce: fvc::reconstruct of the face force (the
+// default's) grew 1e4-fold on the BVI airfoil's leading-edge cells, whose face normals
+// are nearly parallel, and heated them until the run stopped
+tmp<volVectorField> vpmCellForce;
+if (vpm.active() && vpmGaussGradp)
+{
+    vpmCellForce = vpm.cellForce(vpmForce());
+}
 
 if (pimple.momentumPredictor())
 {
@@ -35,7 +44,7 @@ if (pimple.momentumPredictor())
             UEqn
          == (
                 vpmGaussGradp
-              ? fvc::reconstruct(vpmForce()) - fvc::grad(p)
+              ? vpmCellForce() - fvc::grad(p)
               : fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
             )
         );

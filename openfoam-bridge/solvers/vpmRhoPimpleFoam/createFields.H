@@ -90,11 +90,11 @@ if (vpm.active())
 // Split velocity: how the pressure force enters the cell-centred Utilde (PIMPLE
 // splitPressureGradient). "reconstruct" (default): reconstructed from snGrad(p)|S_f|
 // together with the particles' face force, which keeps the two in discrete balance.
-// "gauss": the particles' face force reconstructed, the pressure by fvc::grad(p) as in
-// stock rhoPimpleFoam. Reconstruction sees zero normal gradient at a zeroGradient
-// wall and misses the wall-normal pressure gradient of a curved wall
-// (rho u_t^2/R at a leading edge); the BVI airfoil then diverges in a few steps
-// (cases/bvi-naca0012/README.md), so that case sets "gauss".
+// "gauss": the particles' face force fitted to the cells (splitVelocity::cellForce),
+// the pressure by fvc::grad(p) as in stock rhoPimpleFoam. Reconstruction sees zero
+// normal gradient at a zeroGradient wall and misses the wall-normal pressure gradient
+// of a curved wall (rho u_t^2/R at a leading edge); the BVI airfoil then diverges in
+// a few steps (cases/bvi-naca0012/README.md), so that case sets "gauss".
 const word splitPressureGradient
 (
     pimple.dict().lookupOrDefault<word>("splitPressureGradient", "reconstruct")

@@ -104,7 +104,7 @@ if (vpm.active())
     Ut = HbyA + rAU*
     (
         vpmGaussGradp
-      ? fvc::reconstruct(vpmForce()) - fvc::grad(p)
+      ? vpmCellForce() - fvc::grad(p)
       : fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
     );
     Ut.correctBoundaryConditions();
