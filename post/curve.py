@@ -72,8 +72,8 @@ def compare(stock, wall, error, tol=ON_TOLERANCE):
     pts = _clean(stock)
     res = dict(verdict="undetermined", curve_error=None, how="none", ratio=None,
                stock_wall_at_error=wall_at(pts, error),
-               left_of_all=bool(pts) and all(wall < w for w, _ in pts),
-               below_all=bool(pts) and all(error < e for _, e in pts),
+               left_of_all=bool(pts) and wall is not None and all(wall < w for w, _ in pts),
+               below_all=bool(pts) and error is not None and all(error < e for _, e in pts),
                best=min(pts, key=lambda p: p[1]) if pts else None)
     if wall is None or error is None or wall <= 0 or error <= 0:
         return res

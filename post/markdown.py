@@ -30,7 +30,8 @@ def verdicts(scene):
         w, e = v["wall_s"], v[key]
         pt = f"**{v['name']}** ({lab} {_f(e)} in {_wall(w)})"
         if w is None or e is None:
-            s = f"{pt}: no wall time or no {lab}, so it cannot be placed against the stock curve."
+            what = ("no wall time" if w is None else f"{_wall(w)}") + (f", no {lab}" if e is None else "")
+            s = f"**{v['name']}** ({what}): it cannot be placed against the stock curve."
         elif c["how"] == "none":
             s = f"{pt}: the scene has no stock variant with a wall time and an error yet, so there is no stock curve to compare with."
         elif c["how"] == "single":

@@ -74,9 +74,8 @@ def variants():
             if err is None and kind == "coupled":
                 err = _f(r, "max_dcl_err_partial")
         if kind == "coupled" and err is None:
-            _notes.append("%s is not shown: no lift error (no stock fine run of its model)."
-                          % name)
-            continue
+            _notes.append("%s has no lift error (no stock fine run of its model): its peak "
+                          "ΔC_l and wall time are in the table, not on the plot." % name)
         out.append(dict(name=name, kind=kind, cells=int(r["cells"]) if r.get("cells") else None,
                         wall_s=_f(r, "wall_s"), time=(0.0 - x0) / U,
                         case_dir=run if os.path.isdir(run) else None,
