@@ -25,7 +25,7 @@ DESCRIPTION = ("A Scully vortex (Γ/(U∞c) = −0.2, r_c = 0.05c) carried at M�
                "upstream, 0.26c below the chord line, past a NACA 0012 at zero incidence "
                "(Euler; `--rans`: Re 3.6e6, Spalart–Allmaras). Stock rhoPimpleFoam on a coarse "
                "and a fine H-grid (refined along the vortex path) against vpmRhoPimpleFoam, the "
-               "vortex on particles, on the coarse one. Lift error against stock fine for the "
+               "vortex on particles, on the coarse one at stock's time step and at half of it. Lift error against stock fine for the "
                "vortex between 2c upstream and 2c downstream of the leading edge "
                "(`cases/bvi-naca0012/README.md`).")
 MEASURES = [
