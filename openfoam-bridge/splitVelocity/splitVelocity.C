@@ -978,16 +978,26 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
     const vectorField& C = mesh_.C().primitiveField();
     const labelUList& own = mesh_.owner();
     const labelUList& nei = mesh_.neighbour();
-    symmTensorField M(mesh_.nCells(), Zero);
+    // The fit's matrix sum_f |S_f| d d/|d|^2 depends on the (static) mesh only: built and
+    // inverted at the first call
+    const bool first = !cellForceInverse_.valid();
+    if (first)
+    {
+        cellForceInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
+    }
+    symmTensorField& Minv = *cellForceInverse_;
     vectorField b(mesh_.nCells(), Zero);
     forAll(nei, facei)
     {
         const vector d = C[nei[facei]] - C[own[facei]];
         const scalar wI =
             faceForce[facei]/mesh_.nonOrthDeltaCoeffs()[facei]/magSqr(d);
-        const symmTensor wdd = mesh_.magSf()[facei]*sqr(d)/magSqr(d);
-        M[own[facei]] += wdd;
-        M[nei[facei]] += wdd;
+        if (first)
+        {
+            const symmTensor wdd = mesh_.magSf()[facei]*sqr(d)/magSqr(d);
+            Minv[own[facei]] += wdd;
+            Minv[nei[facei]] += wdd;
+        }
         b[own[facei]] += wI*d;
         b[nei[facei]] += wI*d;
     }
@@ -1003,8 +1013,21 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
         forAll(fc, i)
         {
             const vector d = fp.Cf()[i] - C[fc[i]];
-            M[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
+            if (first)
+            {
+                Minv[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
+            }
             b[fc[i]] += Fp[i]/fp.deltaCoeffs()[i]/magSqr(d)*d;
+        }
+    }
+    if (first)
+    {
+        forAll(Minv, celli)
+        {
+            // One cell thick (2D): the empty direction made invertible, A_z = 0
+            symmTensor m = Minv[celli];
+            m.zz() += 1;
+            Minv[celli] = inv(m);
         }
     }
 
@@ -1017,14 +1040,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
             dimensionedVector(faceForce.dimensions()/dimArea, Zero)
         )
     );
-    vectorField& F = tF.ref().primitiveFieldRef();
-    forAll(F, celli)
-    {
-        // One cell thick (2D): the empty direction made invertible, A_z = 0
-        symmTensor m = M[celli];
-        m.zz() += 1;
-        F[celli] = inv(m) & b[celli];
-    }
+    tF.ref().primitiveFieldRef() = Minv & b;
     return tF;
 }
 

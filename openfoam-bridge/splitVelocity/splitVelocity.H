@@ -96,6 +96,10 @@ class splitVelocity
         //  face mu_eff multiplies
         autoPtr<surfaceScalarField> faceLaplacianPtr_;
 
+        //- The inverse of cellForce's least-squares matrix per cell (mesh only; built at
+        //  its first call)
+        mutable autoPtr<symmTensorField> cellForceInverse_;
+
         //- Compressible: the inviscid acceleration a = -s_m(u^)/rho at cell centres
         //  [m/s2], for the energy source
         autoPtr<volVectorField::Internal> accelerationPtr_;
@@ -174,8 +178,6 @@ class splitVelocity
         //- Stop with a message naming the cell if a magnitude is not finite or beyond
         //  the bound
         void checkField(const word& name, const scalarField& magnitude, const scalar bound) const;
-
-
 
         //- Patch field types of u~ from those of u (FatalError for unsupported ones)
         wordList UtildePatchTypes();
