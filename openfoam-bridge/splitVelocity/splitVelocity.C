@@ -167,8 +167,9 @@ void Foam::splitVelocity::createSets()
         "cell and face centres"
     );
 
-    // Compressible: cell centres again, with grad u^ for the energy source's u~.s_m(u^)
-    if (rho_ && energySource_)
+    // Compressible, debug only: cell centres again, with grad u^ for rho a at the cell
+    // centres (cellForce's check)
+    if (cellAcceleration_)
     {
         xy(mesh_.C().primitiveField(), x, y);
         check
@@ -417,11 +418,11 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
         return;
     }
 
-    // The particle field along every face segment (and, compressible, at cell centres
-    // with its gradient); the source then takes u~ from t^n
+    // The particle field along every face segment (and, for cellForce's debug check, at
+    // the cell centres with its gradient); the source then takes u~ from t^n
     clock.timeIncrement();
     check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
-    if (rho_ && energySource_)
+    if (cellAcceleration_)
     {
         check(vpm_point_set_update(vpm_, cellSet_, t), "cell centres with the gradient");
     }
@@ -471,7 +472,19 @@ void Foam::splitVelocity::faceSources()
             "face sources"
         );
     }
-    if (rho_ && energySource_)
+    else
+    {
+        check
+        (
+            vpm_segment_set_sources
+            (
+                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
+                lineIntegral.data()
+            ),
+            "face sources"
+        );
+    }
+    if (cellAcceleration_)
     {
         const label nCells = mesh_.nCells();
         std::vector<double> uc(nCells), vc(nCells), ax(nCells), ay(nCells);
@@ -493,18 +506,6 @@ void Foam::splitVelocity::faceSources()
         {
             a[celli] = vector(ax[celli], ay[celli], 0);
         }
-    }
-    else
-    {
-        check
-        (
-            vpm_segment_set_sources
-            (
-                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
-                lineIntegral.data()
-            ),
-            "face sources"
-        );
     }
 
     // Face force = (integral of f along the segment) x deltaCoeff x |S_f|: what
@@ -556,6 +557,14 @@ void Foam::splitVelocity::constrainUtilde()
 }
 
 
+// * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
+
+namespace Foam
+{
+    defineTypeNameAndDebug(splitVelocity, 0);
+}
+
+
 // * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
 
 Foam::splitVelocity::splitVelocity
@@ -582,6 +591,7 @@ Foam::splitVelocity::splitVelocity
     rhoScale_(1),
     laplacian_(false),
     energySource_(false),
+    cellAcceleration_(false),
     particleOutput_(true),
     segmentSet_(0),
     restarted_(false),
@@ -721,6 +731,7 @@ Foam::splitVelocity::splitVelocity
     laplacian_ = on;
     check(vpm_wants(vpm_, "energy", &on), "components");
     energySource_ = on && rho_;
+    cellAcceleration_ = rho_ && debug;
     check(vpm_wants(vpm_, "particle_output", &on), "components");
     particleOutput_ = on;
     if (!particleOutput_)
@@ -741,7 +752,7 @@ Foam::splitVelocity::splitVelocity
         );
         faceLaplacianPtr_->setOriented();
     }
-    if (energySource_)
+    if (cellAcceleration_)
     {
         accelerationPtr_.reset
         (
@@ -1041,6 +1052,25 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
         )
     );
     tF.ref().primitiveFieldRef() = Minv & b;
+
+    if (debug && mesh_.time().writeTime())
+    {
+        tF().write();
+        volVectorField reconstructed(fvc::reconstruct(faceForce));
+        reconstructed.rename("vpmCellForceReconstruct");
+        reconstructed.write();
+        if (rho_ && accelerationPtr_.valid())
+        {
+            volVectorField rhoA
+            (
+                IOobject("vpmCellRhoA", mesh_.time().timeName(), mesh_),
+                mesh_,
+                dimensionedVector(faceForce.dimensions()/dimArea, Zero)
+            );
+            rhoA.primitiveFieldRef() = rho_->primitiveField()*accelerationPtr_().field();
+            rhoA.write();
+        }
+    }
     return tF;
 }
 
@@ -1062,14 +1092,15 @@ void Foam::splitVelocity::addHatFlux
 Foam::tmp<Foam::volScalarField::Internal> Foam::splitVelocity::energySource
 (
     const volScalarField& p,
-    const volVectorField& divTau
+    const volVectorField& divTau,
+    const volVectorField& particleCellForce
 ) const
 {
     const volVectorField::Internal& Uhat = UhatPtr_();
     const volVectorField::Internal& Ut = UtildePtr_();
     return
         (Uhat & fvc::grad(p)().internalField())
-      + rho_->internalField()*(Ut & accelerationPtr_())
+      + (Ut & particleCellForce.internalField())
       - (Uhat & divTau.internalField());
 }
 

@@ -21,10 +21,22 @@
     );
 
     // Split velocity: the energy source of the split form, with the kinetic energy
-    // K of Utilde (docs/coupling.md)
+    // K of Utilde (docs/coupling.md); its work of the particles' force on Utilde is
+    // that of the cell force the momentum equation applied (UEqn.H)
     if (vpm.energySourceOn())
     {
-        EEqn -= vpm.energySource(p, -fvc::div(turbulence->devRhoReff()));
+        const surfaceScalarField vpmInviscidForce
+        (
+            vpm.inviscidFaceForce(fvc::interpolate(rho))
+        );
+        EEqn -= vpm.energySource
+        (
+            p,
+            -fvc::div(turbulence->devRhoReff()),
+            vpmGaussGradp
+          ? vpm.cellForce(vpmInviscidForce)
+          : fvc::reconstruct(vpmInviscidForce)
+        );
         if (vpmFluxPressureWork)
         {
             // u^.grad(p) of the source in the flux form div(phiHat, p) (phiHat is
