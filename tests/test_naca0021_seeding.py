@@ -20,12 +20,15 @@ steps (t = 1.2 s), fields every 0.1 s. ~20 s. Checks:
   after the seeding the two part (the coupled run's mesh keeps only ~10% of the vortex
   there, stock's all of it) and are not compared;
 - the particles end up carrying the vortex: their circulation within 15% of the box's
-  (without `overlap_correction` they carried 1.38 times it, the mesh the negative rest)
+  (0.197 of 0.200 with the scene's second line, here at x = 1.4; 0.179 with the first line
+  alone; without `overlap_correction` they carried 1.38 times it, the mesh the negative
+  rest)
   and their centroid on the vortex path (y within 0.1 of -0.45);
 - the peak of the total vorticity downstream of the line at the end is above 70% of the
   vortex's initial peak Gamma/(pi r_c^2) (it arrives at the line with ~78% of it on these
-  r_c/4 cells) and 1.3 times stock's on the same mesh (measured 4.94 and 3.34 1/s, the
-  vortex 0.7 c past the line, where the cells grow from 0.025 to 0.15).
+  r_c/4 cells) and 1.3 times stock's on the same mesh (measured 5.21 and 3.34 1/s, 4.94
+  with the first line alone, the vortex 0.7 c past the line, where the cells grow from
+  0.025 to 0.15).
 """
 
 import csv

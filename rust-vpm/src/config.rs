@@ -339,6 +339,14 @@ pub struct SeedingConfig {
     /// negative rest. Off by default.
     #[serde(default)]
     pub overlap_correction: bool,
+    /// A second seeding line `[[x0, y0], [x1, y1]]` (m), a few cells downstream of `line`
+    /// and parallel to it, seeded at the same steps and with the same thresholds from the
+    /// mesh vorticity the first line has left (the same h, σ, overlap correction and
+    /// transfer), for (d + 4σ)/h seedings after the first line last seeded, d the distance
+    /// between the lines: what the first line under-seeds is taken up there
+    /// (`crate::seeding::Seeder`). None: one line.
+    #[serde(default)]
+    pub second_line: Option<[[f64; 2]; 2]>,
 }
 
 fn one_step() -> usize {
@@ -495,6 +503,11 @@ fn check_seeding(sd: &SeedingConfig) -> std::result::Result<(), Invalid> {
     let [[x0, y0], [x1, y1]] = sd.line;
     if ![x0, y0, x1, y1].iter().all(|v| v.is_finite()) || (x1 - x0).hypot(y1 - y0) == 0.0 {
         return fail("line", format!("needs two distinct finite end points, got {:?}", sd.line));
+    }
+    if let Some(l2 @ [[x0, y0], [x1, y1]]) = sd.second_line {
+        if ![x0, y0, x1, y1].iter().all(|v| v.is_finite()) || (x1 - x0).hypot(y1 - y0) == 0.0 {
+            return fail("second_line", format!("needs two distinct finite end points, got {l2:?}"));
+        }
     }
     if sd.every == 0 {
         return fail("every", "must be >= 1 (steps between seedings)".into());

@@ -36,6 +36,10 @@ pub struct CouplerState {
     pub seeded_total: usize,
     #[serde(default)]
     pub seeded_gamma: f64,
+    /// The seeding attempt (1, 2, …) at which the first line last seeded, 0 if never: the
+    /// second line's window ([`crate::config::SeedingConfig::second_line`]).
+    #[serde(default)]
+    pub seeding_first_last: usize,
 }
 
 impl CouplerState {

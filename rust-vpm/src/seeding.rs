@@ -39,6 +39,12 @@
 //!   [`Seeder::set_reference_peak`]) and the largest seen on the line so far, plus `margin`
 //!   neighbours on each side; each contiguous run is solved on its own (D₄ must not reach
 //!   across a gap). Where the vortex is made during the run, set `absolute_threshold`.
+//! - A `second_line`, parallel to the first and a distance d downstream, is read at the
+//!   same steps and seeded with the same thresholds, strengths and transfer from what the
+//!   mesh holds there: what the first line has left (its own under-seeding of a passing
+//!   core, `cases/naca0021-seeding/README.md`). It seeds only for ⌈(d + 4σ)/h⌉ attempts
+//!   after the first line last seeded: by then what the first line left, out to the 4σ
+//!   its last transfer reached, has been carried past it at u_ref.
 
 use crate::config::SeedingConfig;
 use crate::error::{Result, VpmError};
@@ -177,9 +183,16 @@ impl Idw {
 pub struct Seeder {
     config: SeedingConfig,
     sigma: f64,
-    /// Particle centres on the line, in order (m).
+    /// Particle centres on the line, in order (m), then those of `second_line` if any.
     x: Vec<f64>,
     y: Vec<f64>,
+    /// The points of each line in `x`, `y`: the first line's, then the second's.
+    lines: Vec<std::ops::Range<usize>>,
+    /// The second line seeds for this many attempts after the first line last seeded:
+    /// ⌈(d + 4σ)/h⌉, d the distance between the lines (0 without a second line).
+    second_window: usize,
+    /// The attempt (1, 2, …) at which the first line last seeded; 0: not yet.
+    first_last: usize,
     /// The cells read (indices into the CFD's cell list), and their IDW over their centres.
     band: Vec<usize>,
     idw: Idw,
@@ -225,7 +238,30 @@ impl Seeder {
             }
         }
         let [[x0, y0], [x1, y1]] = config.line;
-        let (x, y, _) = SeedingLine { a: (x0, y0), b: (x1, y1) }.points(h)?;
+        let (mut x, mut y, _) = SeedingLine { a: (x0, y0), b: (x1, y1) }.points(h)?;
+        let mut lines = vec![0..x.len()];
+        let mut second_window = 0;
+        if let Some(l2 @ [[a0, b0], [a1, b1]]) = config.second_line {
+            // distances of its end points from the first line (through (x0, y0), (x1, y1))
+            let (tx, ty, len) = (x1 - x0, y1 - y0, (x1 - x0).hypot(y1 - y0));
+            let dist = |px: f64, py: f64| ((px - x0) * ty - (py - y0) * tx).abs() / len;
+            let (da, db) = (dist(a0, b0), dist(a1, b1));
+            if (da - db).abs() > 0.01 * h || da < h {
+                return Err(VpmError::InvalidOption {
+                    name: "seeding second_line",
+                    value: format!("{l2:?}"),
+                    reason: format!(
+                        "must be parallel to the first line and at least h = {h:e} m from it (its ends are {da:e} \
+                         and {db:e} m from it)"
+                    ),
+                });
+            }
+            second_window = ((da + 4.0 * sigma) / h - 1e-9).ceil() as usize;
+            let (x2, y2, _) = SeedingLine { a: (a0, b0), b: (a1, b1) }.points(h)?;
+            lines.push(x.len()..x.len() + x2.len());
+            x.extend(x2);
+            y.extend(y2);
+        }
         crate::evaluate::validate_targets(cells_x, cells_y)?;
         if cells_x.is_empty() {
             return Err(VpmError::InvalidOption {
@@ -249,9 +285,13 @@ impl Seeder {
             let [cx, cy] = *first.geom();
             let (d, size) = ((px - cx).hypot(py - cy), cell_size[first.data as usize]);
             if d > size || d.is_nan() {
+                let (name, line, k) = match config.second_line {
+                    Some(l2) if k >= lines[0].end => ("seeding second_line", l2, k - lines[0].end),
+                    _ => ("seeding line", config.line, k),
+                };
                 return Err(VpmError::InvalidOption {
-                    name: "seeding line",
-                    value: format!("{:?}", config.line),
+                    name,
+                    value: format!("{line:?}"),
                     reason: format!(
                         "its point {k} at ({px:.6}, {py:.6}) is outside the mesh (nearest cell centre {d:.3e} m away, \
                          cell size {size:.3e} m)"
@@ -272,6 +312,9 @@ impl Seeder {
             sigma,
             x,
             y,
+            lines,
+            second_window,
+            first_last: 0,
             band,
             idw,
             peak: 0.0,
@@ -292,7 +335,7 @@ impl Seeder {
         &self.band
     }
 
-    /// The candidate particle centres on the line (m).
+    /// The candidate particle centres on the line (m), then on `second_line` if any.
     pub fn line_points(&self) -> (&[f64], &[f64]) {
         (&self.x, &self.y)
     }
@@ -344,13 +387,28 @@ impl Seeder {
         self.idw.set_values(omega_band)?;
         self.attempts += 1;
         let omega: Vec<f64> = self.x.iter().zip(&self.y).map(|(&x, &y)| self.idw.at(x, y)).collect();
-        self.peak = omega.iter().fold(self.peak, |m, w| m.max(w.abs()));
+        // the running peak is the first line's: the second reads only what it has left
+        self.peak = omega[self.lines[0].clone()].iter().fold(self.peak, |m, w| m.max(w.abs()));
         let threshold = self.config.absolute_threshold.max(self.config.relative_threshold * self.peak);
-        let above: Vec<bool> = omega.iter().map(|w| w.abs() >= threshold && *w != 0.0).collect();
-        let n = omega.len();
         let m = self.config.margin;
-        let keep: Vec<bool> = (0..n).map(|i| (i.saturating_sub(m)..(i + m + 1).min(n)).any(|j| above[j])).collect();
+        // above the thresholds, plus `margin` on each side, within each line
+        let above = |j: usize| omega[j].abs() >= threshold && omega[j] != 0.0;
+        let mut keep = vec![false; omega.len()];
+        for (l, line) in self.lines.iter().enumerate() {
+            // the second line: only while what the first has left can still reach it
+            if l > 0 && (self.first_last == 0 || self.attempts - self.first_last > self.second_window) {
+                continue;
+            }
+            for i in line.clone() {
+                keep[i] = (i.saturating_sub(m).max(line.start)..(i + m + 1).min(line.end)).any(above);
+            }
+            if l == 0 && keep[line.clone()].iter().any(|&k| k) {
+                self.first_last = self.attempts;
+            }
+        }
         let mut out = Particles::from_columns(vec![], vec![], vec![], vec![])?;
+        let ends: Vec<usize> = self.lines.iter().map(|l| l.end).collect();
+        let n = omega.len();
         let mut i = 0;
         while i < n {
             if !keep[i] {
@@ -358,7 +416,9 @@ impl Seeder {
                 continue;
             }
             let start = i;
-            while i < n && keep[i] {
+            // a run ends at the end of its line: each line is solved on its own
+            let end = ends.iter().copied().find(|&e| e > start).unwrap_or(n);
+            while i < end && keep[i] {
                 i += 1;
             }
             let run = start..i;
@@ -392,6 +452,7 @@ impl Seeder {
         s.seeding_attempts = self.attempts;
         s.seeded_total = self.seeded_total;
         s.seeded_gamma = self.gamma_total;
+        s.seeding_first_last = self.first_last;
     }
 
     /// Take up the seeder's part of a restart state.
@@ -400,6 +461,7 @@ impl Seeder {
         self.attempts = s.seeding_attempts;
         self.seeded_total = s.seeded_total;
         self.gamma_total = s.seeded_gamma;
+        self.first_last = s.seeding_first_last;
     }
 }
 
@@ -635,6 +697,53 @@ mod tests {
         let (attempts, last, total, _) = sd.counts();
         assert_eq!((attempts, last), (3, 0));
         assert_eq!(total, p.len());
+    }
+
+    /// A second line seeds, with the first line's thresholds and on its own runs, what the
+    /// mesh holds there, but only for ⌈(d + 4σ)/h⌉ attempts after the first line last
+    /// seeded (d = 0.1, σ = 0.04, h = 0.02: 13); a second line not parallel to the first,
+    /// or on it, is an error.
+    #[test]
+    fn a_second_line_seeds_what_the_first_has_left_while_it_can_arrive() {
+        let (h, sigma) = (0.02, 0.04);
+        let (cx, cy, size) = grid(-1.0, 1.0, -1.0, 1.0, 0.04);
+        let mut cfg = config([[0.0, -0.5], [0.0, 0.5]]);
+        cfg.absolute_threshold = 0.1;
+        cfg.second_line = Some([[0.1, -0.5], [0.1, 0.5]]);
+        let mut sd = Seeder::new(cfg, h, sigma, &cx, &cy, &size).unwrap();
+        let (px, _) = sd.line_points();
+        assert_eq!((px.len(), px.iter().filter(|&&x| x == 0.1).count()), (100, 50));
+        let band = sd.band().to_vec();
+        // ω = 1 on the cells at x > 0.05 (the second line), `first` on those at x < 0.05
+        let field = |first: f64| -> Vec<f64> { band.iter().map(|&i| if cx[i] > 0.05 { 1.0 } else { first }).collect() };
+        // before the first line has seeded, the second does not
+        assert_eq!(sd.seed(&field(0.0)).unwrap().len(), 0, "second line before the first");
+        // both seed, each line a run of its own: 50 particles on each
+        let p = sd.seed(&field(1.0)).unwrap();
+        assert_eq!(p.len(), 100);
+        assert_eq!(p.x.iter().filter(|&&x| x == 0.1).count(), 50);
+        let g2: f64 = p.x.iter().zip(&p.gamma).filter(|(&x, _)| x == 0.1).map(|(_, g)| g).sum();
+        let g1: f64 = p.x.iter().zip(&p.gamma).filter(|(&x, _)| x == 0.0).map(|(_, g)| g).sum();
+        assert!((g1 - g2).abs() < 1e-12 * g1.abs(), "the same field gives the same strengths: {g1} {g2}");
+        // the first line sees nothing from now on: the second seeds for 13 more attempts
+        let counts: Vec<usize> = (0..16).map(|_| sd.seed(&field(0.0)).unwrap().len()).collect();
+        assert_eq!(counts, [vec![50; 13], vec![0; 3]].concat(), "{counts:?}");
+        // and again once the first line seeds again
+        assert_eq!(sd.seed(&field(1.0)).unwrap().len(), 100);
+        // the window survives a restart
+        let mut state = crate::coupling::CouplerState::default();
+        sd.save(&mut state);
+        let mut again = Seeder::new(cfg, h, sigma, &cx, &cy, &size).unwrap();
+        again.restore(&state);
+        let a: Vec<usize> = (0..15).map(|_| sd.seed(&field(0.0)).unwrap().len()).collect();
+        let b: Vec<usize> = (0..15).map(|_| again.seed(&field(0.0)).unwrap().len()).collect();
+        assert_eq!(a, b);
+        // not parallel, or on the first line: an error
+        for l2 in [[[0.1, -0.5], [0.2, 0.5]], [[0.0, -0.4], [0.0, 0.4]]] {
+            let bad = SeedingConfig { second_line: Some(l2), ..cfg };
+            let err = Seeder::new(bad, h, sigma, &cx, &cy, &size).unwrap_err().to_string();
+            assert!(err.contains("second_line") && err.contains("parallel"), "{err}");
+        }
     }
 
     #[test]
