@@ -8,6 +8,7 @@
 #include "fixedValueFvPatchField.H"
 #include "OFstream.H"
 #include "emptyFvPatch.H"
+#include "extrapolatedCalculatedFvPatchField.H"
 
 #include <cmath>
 #include <vector>
@@ -591,7 +592,6 @@ Foam::splitVelocity::splitVelocity
     rhoScale_(1),
     laplacian_(false),
     energySource_(false),
-    cellAcceleration_(false),
     particleOutput_(true),
     segmentSet_(0),
     restarted_(false),
@@ -881,7 +881,7 @@ void Foam::splitVelocity::correct()
             (
                 new volVectorField("UtildeParticles", *UtildePtr_)
             );
-            tUtParticles.ref().primitiveFieldRef() = fvc::reconstruct
+            tUtParticles.ref().primitiveFieldRef() = reconstructFlux
             (
                 *phiTildePtr_/fvc::interpolate(*rho_)
             )().primitiveField();
@@ -1056,7 +1056,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
     if (debug && mesh_.time().writeTime())
     {
         tF().write();
-        volVectorField reconstructed(fvc::reconstruct(faceForce));
+        volVectorField reconstructed(reconstructFlux(faceForce));
         reconstructed.rename("vpmCellForceReconstruct");
         reconstructed.write();
         if (rho_ && accelerationPtr_.valid())
@@ -1072,6 +1072,77 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
         }
     }
     return tF;
+}
+
+
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::reconstructFlux
+(
+    const surfaceScalarField& flux
+) const
+{
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    const surfaceVectorField& Sf = mesh_.Sf();
+    const surfaceScalarField& magSf = mesh_.magSf();
+    const bool first = !reconstructInverse_.valid();
+    if (first)
+    {
+        reconstructInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
+    }
+    symmTensorField& Minv = *reconstructInverse_;
+    vectorField b(mesh_.nCells(), Zero);
+    forAll(nei, facei)
+    {
+        const vector w = Sf[facei]/magSf[facei];
+        if (first)
+        {
+            const symmTensor SS = sqr(Sf[facei])/magSf[facei];
+            Minv[own[facei]] += SS;
+            Minv[nei[facei]] += SS;
+        }
+        b[own[facei]] += w*flux[facei];
+        b[nei[facei]] += w*flux[facei];
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        // Empty patches have no faces here
+        const labelUList& fc = mesh_.boundary()[patchi].faceCells();
+        const vectorField& Sp = Sf.boundaryField()[patchi];
+        const scalarField& magSp = magSf.boundaryField()[patchi];
+        const scalarField& fp = flux.boundaryField()[patchi];
+        forAll(fp, i)
+        {
+            if (first)
+            {
+                Minv[fc[i]] += sqr(Sp[i])/magSp[i];
+            }
+            b[fc[i]] += Sp[i]/magSp[i]*fp[i];
+        }
+    }
+    if (first)
+    {
+        // One cell thick (2D): the empty direction made invertible, result_z = 0
+        forAll(Minv, celli)
+        {
+            symmTensor m = Minv[celli];
+            m.zz() += 1;
+            Minv[celli] = inv(m);
+        }
+    }
+
+    tmp<volVectorField> tU
+    (
+        new volVectorField
+        (
+            IOobject("reconstruct(" + flux.name() + ')', mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensioned<vector>(flux.dimensions()/dimArea, Zero),
+            extrapolatedCalculatedFvPatchField<vector>::typeName
+        )
+    );
+    tU.ref().primitiveFieldRef() = Minv & b;
+    tU.ref().correctBoundaryConditions();
+    return tU;
 }
 
 

@@ -101,6 +101,10 @@ class splitVelocity
         //  its first call)
         mutable autoPtr<symmTensorField> cellForceInverse_;
 
+        //- The inverse of reconstructFlux's matrix sum_f S_f S_f/|S_f| per cell (mesh
+        //  only; built at its first call)
+        mutable autoPtr<symmTensorField> reconstructInverse_;
+
         //- Compressible: the inviscid acceleration a = -s_m(u^)/rho at cell centres
         //  [m/s2], for the energy source
         autoPtr<volVectorField::Internal> accelerationPtr_;
@@ -135,7 +139,7 @@ class splitVelocity
 
         //- rho a at the cell centres from the particles (the cell set with grad u^),
         //  evaluated only for cellForce's debug output (vpmCellRhoA)
-        bool cellAcceleration_;
+        bool cellAcceleration_ = false;
 
         //- Faces of the segment set: internal faces, then (patch, face) of fixed-p patches
         labelList segmentPatch_;
@@ -325,6 +329,14 @@ public:
         //  segment, do not count as a zero force); on sliver cells whose face normals
         //  are nearly parallel it stays bounded, where reconstruct does not
         tmp<volVectorField> cellForce(const surfaceScalarField& faceForce) const;
+
+        //- fvc::reconstruct of a face flux (the vector whose normal components best fit
+        //  flux/|S_f|), with the empty direction of a 2D mesh made invertible cell by
+        //  cell. v1912's inv(tensorField) decides that from the first cell alone; on a
+        //  mesh of parallelograms (27 degrees) fvc::reconstruct of fvc::flux(U) came out
+        //  wrong at every other cell (v = 8,600 m/s for U = 174 m/s), and the particles,
+        //  moving with it, left the vortex in one step (tests/test_cell_force.py)
+        tmp<volVectorField> reconstructFlux(const surfaceScalarField& flux) const;
 
         //- Compressible: phiHbyA += rho_f phi^, and no total flux through slip and
         //  symmetry patches

@@ -26,7 +26,7 @@ if (piso.momentumPredictor())
         solve
         (
             UEqn
-         == fvc::reconstruct(vpm.faceForce()) - fvc::grad(p)
+         == vpm.reconstructFlux(vpm.faceForce()) - fvc::grad(p)
         );
     }
     else

@@ -53,7 +53,7 @@ while (piso.correctNonOrthogonal())
             // non-orthogonal ones it amplified round-off exponentially even without
             // particles (cases/naca0021-seeding/README.md, "Solver change").
             Ut = HbyA - rAU*fvc::grad(p)
-              + rAU*fvc::reconstruct(phiForce()/fvc::interpolate(rAU));
+              + rAU*vpm.reconstructFlux(phiForce()/fvc::interpolate(rAU));
         }
     }
 }

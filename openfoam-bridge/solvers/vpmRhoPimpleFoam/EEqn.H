@@ -35,7 +35,7 @@
             -fvc::div(turbulence->devRhoReff()),
             vpmGaussGradp
           ? vpm.cellForce(vpmInviscidForce)
-          : fvc::reconstruct(vpmInviscidForce)
+          : vpm.reconstructFlux(vpmInviscidForce)
         );
         if (vpmFluxPressureWork)
         {

@@ -45,7 +45,7 @@ if (pimple.momentumPredictor())
          == (
                 vpmGaussGradp
               ? vpmCellForce() - fvc::grad(p)
-              : fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
+              : vpm.reconstructFlux(vpmForce() - fvc::snGrad(p)*mesh.magSf())
             )
         );
     }

@@ -105,7 +105,7 @@ if (vpm.active())
     (
         vpmGaussGradp
       ? vpmCellForce() - fvc::grad(p)
-      : fvc::reconstruct(vpmForce() - fvc::snGrad(p)*mesh.magSf())
+      : vpm.reconstructFlux(vpmForce() - fvc::snGrad(p)*mesh.magSf())
     );
     Ut.correctBoundaryConditions();
     fvOptions.correct(Ut);
