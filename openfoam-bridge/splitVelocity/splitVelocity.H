@@ -332,9 +332,10 @@ public:
 
         //- fvc::reconstruct of a face flux (the vector whose normal components best fit
         //  flux/|S_f|), with the empty direction of a 2D mesh made invertible cell by
-        //  cell. v1912's inv(tensorField) decides that from the first cell alone; on a
-        //  mesh of parallelograms (27 degrees) fvc::reconstruct of fvc::flux(U) came out
-        //  wrong at every other cell (v = 8,600 m/s for U = 174 m/s), and the particles,
+        //  cell. On a mesh of parallelograms (27 degrees) fvc::reconstruct of
+        //  fvc::flux(U) came out wrong at every other cell (v = 8,600 m/s for U = 174
+        //  m/s; v1912's inv(tensorField) handles the empty direction by a test on the
+        //  first cell only, the likely cause, not traced further), and the particles,
         //  moving with it, left the vortex in one step (tests/test_cell_force.py)
         tmp<volVectorField> reconstructFlux(const surfaceScalarField& flux) const;
 
