@@ -74,6 +74,18 @@ extern "C" int sampleUtilde
     return 0;
 }
 
+//- Invert each cell's matrix of a one-cell-thick (x-y) mesh: the empty direction z is
+//  made invertible by a unit zz, so the inverse maps to vectors with zero z
+void invertInPlane(Foam::symmTensorField& M)
+{
+    forAll(M, celli)
+    {
+        Foam::symmTensor m = M[celli];
+        m.zz() += 1;
+        M[celli] = Foam::inv(m);
+    }
+}
+
 } // End anonymous namespace
 
 
@@ -1033,13 +1045,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
     }
     if (first)
     {
-        forAll(Minv, celli)
-        {
-            // One cell thick (2D): the empty direction made invertible, A_z = 0
-            symmTensor m = Minv[celli];
-            m.zz() += 1;
-            Minv[celli] = inv(m);
-        }
+        invertInPlane(Minv);
     }
 
     tmp<volVectorField> tF
@@ -1121,13 +1127,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::reconstructFlux
     }
     if (first)
     {
-        // One cell thick (2D): the empty direction made invertible, result_z = 0
-        forAll(Minv, celli)
-        {
-            symmTensor m = Minv[celli];
-            m.zz() += 1;
-            Minv[celli] = inv(m);
-        }
+        invertInPlane(Minv);
     }
 
     tmp<volVectorField> tU
