@@ -180,8 +180,8 @@ void Foam::splitVelocity::createSets()
         "cell and face centres"
     );
 
-    // Compressible, debug only: cell centres again, with grad u^ for rho a at the cell
-    // centres (cellForce's check)
+    // Compressible: cell centres again, with grad u^ for the energy source's u~.s_m(u^)
+    // (and cellForce's debug check)
     if (cellAcceleration_)
     {
         xy(mesh_.C().primitiveField(), x, y);
@@ -431,8 +431,8 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
         return;
     }
 
-    // The particle field along every face segment (and, for cellForce's debug check, at
-    // the cell centres with its gradient); the source then takes u~ from t^n
+    // The particle field along every face segment (and, compressible, at cell centres
+    // with its gradient); the source then takes u~ from t^n
     clock.timeIncrement();
     check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
     if (cellAcceleration_)
@@ -743,7 +743,7 @@ Foam::splitVelocity::splitVelocity
     laplacian_ = on;
     check(vpm_wants(vpm_, "energy", &on), "components");
     energySource_ = on && rho_;
-    cellAcceleration_ = rho_ && debug;
+    cellAcceleration_ = rho_ && (energySource_ || debug);
     check(vpm_wants(vpm_, "particle_output", &on), "components");
     particleOutput_ = on;
     if (!particleOutput_)
@@ -1163,15 +1163,14 @@ void Foam::splitVelocity::addHatFlux
 Foam::tmp<Foam::volScalarField::Internal> Foam::splitVelocity::energySource
 (
     const volScalarField& p,
-    const volVectorField& divTau,
-    const volVectorField& particleCellForce
+    const volVectorField& divTau
 ) const
 {
     const volVectorField::Internal& Uhat = UhatPtr_();
     const volVectorField::Internal& Ut = UtildePtr_();
     return
         (Uhat & fvc::grad(p)().internalField())
-      + (Ut & particleCellForce.internalField())
+      + rho_->internalField()*(Ut & accelerationPtr_())
       - (Uhat & divTau.internalField());
 }
 

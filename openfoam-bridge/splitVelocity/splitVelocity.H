@@ -29,9 +29,8 @@ Description
     mass flux rho_f u~_f.S_f, the hat flux rho_f phi^ and the face force
     rho_f a + mu_f Lap(u^) (a = -s_m/rho, inviscid, from the particles; Lap(u^) integrated
     separately so a variable mu_eff multiplies it) join phiHbyA, so the transonic phid
-    carries them too; the energy equation gets the source u^.grad(p) - u~.s_m
-    - u^.div(tau) of the split form (-s_m: the cell force of rho_f a that the momentum
-    equation applied); and the sources are re-evaluated with the latest u~
+    carries them too; the energy equation gets the source u^.grad(p) + rho u~.a
+    - u^.div(tau) of the split form; and the sources are re-evaluated with the latest u~
     at every outer corrector (updateSources).
 
     Without constant/vpmProperties.toml the object is inactive and the solver is the
@@ -137,8 +136,8 @@ class splitVelocity
         bool energySource_;
         bool particleOutput_;
 
-        //- rho a at the cell centres from the particles (the cell set with grad u^),
-        //  evaluated only for cellForce's debug output (vpmCellRhoA)
+        //- a at the cell centres from the particles (the cell set with grad u^): for
+        //  the energy source, and for cellForce's debug output (vpmCellRhoA)
         bool cellAcceleration_ = false;
 
         //- Faces of the segment set: internal faces, then (patch, face) of fixed-p patches
@@ -343,23 +342,13 @@ public:
         //  symmetry patches
         void addHatFlux(surfaceScalarField& phiHbyA, const surfaceScalarField& rhof) const;
 
-        //- Compressible: the inviscid part rho_f a.d|S_f|/(n.d) of momentumFaceForce
-        tmp<surfaceScalarField> inviscidFaceForce(const surfaceScalarField& rhof) const
-        {
-            return rhof*faceForce();
-        }
-
         //- Compressible: the energy source of the split form per unit volume [W/m3],
-        //  u^.grad(p) - u~.s_m - u^.divTau (docs/coupling.md), which joins the right of
-        //  the he equation. -s_m is the cell force of inviscidFaceForce as the momentum
-        //  equation applies it to u~ (cellForce or fvc::reconstruct): the kinetic energy
-        //  of u~ in the he equation is what that force changed, and rho a at the cell
-        //  centres instead left their difference, times u~ ~ U, as heat in the core
+        //  u^.grad(p) + rho u~.a - u^.divTau (docs/coupling.md), which joins the right
+        //  of the he equation (a at the cell centres, from the particles)
         tmp<volScalarField::Internal> energySource
         (
             const volScalarField& p,
-            const volVectorField& divTau,
-            const volVectorField& particleCellForce
+            const volVectorField& divTau
         ) const;
 
         //- The face force, the analogue of snGrad(p)*magSf [m3/s2]

@@ -276,9 +276,8 @@ pub struct SourcesConfig {
     /// ν∇²û, the viscous stress on û: "auto" = on iff the case's laminar viscosity is > 0.
     #[serde(default)]
     pub laplacian: Switch,
-    /// The energy source of the compressible split form: "auto" = on in compressible
-    /// solvers. It needs no particle evaluation of its own (the solver takes the cell
-    /// force of the momentum equation's face force). Off is for experiments only: the
+    /// The energy source of the compressible split form (and the ∇û at cell centres it
+    /// needs): "auto" = on in compressible solvers. Off is for experiments only: the
     /// energy equation is then not the split form.
     #[serde(default)]
     pub energy: Switch,

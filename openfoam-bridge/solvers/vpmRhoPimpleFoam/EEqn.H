@@ -21,22 +21,10 @@
     );
 
     // Split velocity: the energy source of the split form, with the kinetic energy
-    // K of Utilde (docs/coupling.md); its work of the particles' force on Utilde is
-    // that of the cell force the momentum equation applied (UEqn.H)
+    // K of Utilde (docs/coupling.md)
     if (vpm.energySourceOn())
     {
-        const surfaceScalarField vpmInviscidForce
-        (
-            vpm.inviscidFaceForce(fvc::interpolate(rho))
-        );
-        EEqn -= vpm.energySource
-        (
-            p,
-            -fvc::div(turbulence->devRhoReff()),
-            vpmGaussGradp
-          ? vpm.cellForce(vpmInviscidForce)
-          : vpm.reconstructFlux(vpmInviscidForce)
-        );
+        EEqn -= vpm.energySource(p, -fvc::div(turbulence->devRhoReff()));
         if (vpmFluxPressureWork)
         {
             // u^.grad(p) of the source in the flux form div(phiHat, p) (phiHat is
