@@ -12,11 +12,11 @@ and C_l has risen again by the end (X_v = 0.8) by at least 0.3 of it. The couple
 must respond at least as strongly as stock on the same mesh, where the vortex diffuses
 (4 core radii per cell). Runs in under 2 minutes on 2 cores.
 
-The coupled run is also the stability suite's transonic BVI (issue 6): it must either give
-that response, at least as strong as stock's, or stop with a named cause (the field, the
-cell and where, the last good time written). Status now: it stops, at X_v ~ 0.3, with the
-leading-edge cells' energy going below T = 1 K (cases/bvi-naca0012/README.md, "What was
-found"): the coupled BVI is not solved yet (issue 4).
+The coupled run is also the stability suite's transonic BVI (issue 6): it must complete
+with that response, at least as strong as stock's. Until stop 11 it stopped at X_v ~ 0.2
+(negative energy in the 0.2 m cells below the airfoil) and the test accepted a stop with a
+named cause; with splitVelocity::reconstructFlux in place of fvc::reconstruct it completes
+(C_l minimum -0.188 at X_v = -0.02 against stock's -0.171), so a stop is now a failure.
 """
 
 import csv
@@ -80,23 +80,19 @@ class BviShort(unittest.TestCase):
         print()
         self.check_response(lift(self.case, "stock-test"), "stock-test")
 
-    def test_coupled_responds_or_stops_with_a_named_cause(self):
+    def test_coupled_completes_and_responds_at_least_as_stock(self):
         curve = lift(self.case, "vpm-test")
         log = os.path.join(self.case, "runs", "vpm-test", "log.vpmRhoPimpleFoam")
         with open(log) as f:
             text = f.read()
-        if curve and curve[-1][0] >= 0.79:
-            stock = min(c for _, c in lift(self.case, "stock-test"))
-            self.assertLessEqual(self.check_response(curve, "vpm-test"), stock,
-                                 "the coupled response is weaker than stock's")
-            return
         i = text.rfind("FOAM FATAL")
-        self.assertGreaterEqual(i, 0, f"vpm-test stopped at X_v = {curve[-1][0] if curve else '?'} "
-                                      "without a FOAM FATAL message")
-        cause = " ".join(text[i:i + 800].split())
-        print(f"\n  vpm-test stopped at X_v = {curve[-1][0] if curve else float('nan'):.2f}: {cause[:300]}")
-        self.assertRegex(cause, r"in cell \d+ at \(", "the stop must name the cell")
-        self.assertIn("last good time written", cause)
+        cause = " ".join(text[i:i + 800].split()) if i >= 0 else ""
+        self.assertTrue(curve and curve[-1][0] >= 0.79,
+                        f"vpm-test stopped at X_v = {curve[-1][0] if curve else '?'}: {cause[:300]}")
+        stock = min(c for _, c in lift(self.case, "stock-test"))
+        self.assertLessEqual(self.check_response(curve, "vpm-test"), stock,
+                             "the coupled response is weaker than stock's")
+
 
 if __name__ == "__main__":
     unittest.main()
