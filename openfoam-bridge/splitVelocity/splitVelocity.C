@@ -74,15 +74,19 @@ extern "C" int sampleUtilde
     return 0;
 }
 
-//- Invert each cell's matrix of a one-cell-thick (x-y) mesh: the empty direction z is
-//  made invertible by a unit zz, so the inverse maps to vectors with zero z
-void invertInPlane(Foam::symmTensorField& M)
+//- Invert each cell's least-squares matrix in place. The mesh's empty directions (z
+//  of a one-cell-thick mesh) have no faces in the sums: a unit diagonal there makes the
+//  matrix invertible and leaves the result's component along them zero
+void invertInPlane(Foam::symmTensorField& M, const Foam::fvMesh& mesh)
 {
+    const Foam::Vector<Foam::label>& solD = mesh.solutionD();
+    Foam::symmTensor emptyDiag(Foam::Zero);
+    emptyDiag.xx() = solD.x() < 0 ? 1 : 0;
+    emptyDiag.yy() = solD.y() < 0 ? 1 : 0;
+    emptyDiag.zz() = solD.z() < 0 ? 1 : 0;
     forAll(M, celli)
     {
-        Foam::symmTensor m = M[celli];
-        m.zz() += 1;
-        M[celli] = Foam::inv(m);
+        M[celli] = Foam::inv(M[celli] + emptyDiag);
     }
 }
 
@@ -1045,7 +1049,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
     }
     if (first)
     {
-        invertInPlane(Minv);
+        invertInPlane(Minv, mesh_);
     }
 
     tmp<volVectorField> tF
@@ -1127,7 +1131,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::reconstructFlux
     }
     if (first)
     {
-        invertInPlane(Minv);
+        invertInPlane(Minv, mesh_);
     }
 
     tmp<volVectorField> tU
