@@ -630,6 +630,25 @@ mod tests {
         crate::CouplingConfig::from_toml_str(&text, std::path::Path::new("t.toml")).unwrap().seeding.unwrap()
     }
 
+    /// A `second_line` that is not two distinct finite points is a config error naming the
+    /// key and its line in the file.
+    #[test]
+    fn a_degenerate_second_line_is_a_config_error_naming_it() {
+        for l2 in ["[[0.1, 0.5], [0.1, 0.5]]", "[[0.1, nan], [0.1, 0.5]]"] {
+            let text = format!(
+                "[particles]\nspacing = 0.02\noverlap = 0.5\n[seeding]\nline = [[0.0, -0.5], [0.0, 0.5]]\n\
+                 second_line = {l2}\n"
+            );
+            match crate::CouplingConfig::from_toml_str(&text, std::path::Path::new("t.toml")) {
+                Err(VpmError::Config { line, message, .. }) => {
+                    assert!(message.contains("second_line"), "{message}");
+                    assert!(line >= 4, "line {line}: {message}");
+                }
+                other => panic!("{l2}: expected a Config error, got {other:?}"),
+            }
+        }
+    }
+
     /// The seeder's particles reproduce a known field at their centres, read from a mesh
     /// (cell centres twice as coarse as the particles, IDW p = 7 over 8 cells): a Lamb–Oseen
     /// core cut through its centre, and a Gaussian shear layer crossed by the line.
