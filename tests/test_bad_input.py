@@ -5,6 +5,8 @@ and a message naming what and where, before any time directory is written.
 - an FMM tolerance out of range: the key, its line and column, and the valid range;
 - NaN in an initial field (0/U): OpenFOAM's reader refuses the token, naming file and line;
 - a field with a patch missing (0/p without the outlet): OpenFOAM names the patch;
+- a 3D mesh (symmetry instead of empty front and back): the coupling names the
+  mesh's solved directions (the particles are 2D, in the x-y plane);
 - (unknown keys with the nearest valid one, unsupported velocity conditions: in
   test_convected_vortex.py; a seeding line outside the mesh: test_seeding.py.)
 """
@@ -87,6 +89,26 @@ class BadInput(unittest.TestCase):
         ofcase.write_file(self.run_dir, "0/p", text[:m.start()] + text[m.end():])
         self.fails(r"outlet")
 
+    def test_a_3d_mesh(self):
+        # The same cells with symmetry instead of empty front and back patches: OpenFOAM
+        # then solves in z too, which the 2D particles cannot couple to
+        mesh = os.path.join(self.run_dir, "constant", "polyMesh")
+        saved = mesh + ".2d"
+        ofcase.shutil.copytree(mesh, saved)
+        try:
+            with open(os.path.join(mesh, "boundary")) as f:
+                boundary = f.read()
+            m = re.search(r"(frontAndBack\s*\{\s*type\s+)empty;\s*inGroups[^;]*;", boundary)
+            self.assertIsNotNone(m, "the case's mesh has an empty frontAndBack patch")
+            ofcase.write_file(self.run_dir, "constant/polyMesh/boundary",
+                              boundary[:m.start()] + m.group(1) + "symmetry;"
+                              + boundary[m.end():])
+            for rel in ("0/U", "0/p"):
+                self.edit(rel, "type            empty;", "type            symmetry;")
+            self.fails(r"2D mesh in the x-y plane", r"solves in 3 directions")
+        finally:
+            ofcase.shutil.rmtree(mesh)
+            ofcase.shutil.move(saved, mesh)
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)

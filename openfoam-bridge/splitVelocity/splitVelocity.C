@@ -601,6 +601,7 @@ Foam::splitVelocity::splitVelocity
     vpm_(nullptr),
     centreSet_(0),
     cellSet_(0),
+    segmentSet_(0),
     healthBoundFactor_(100),
     UScale_(1),
     pRef_(0),
@@ -609,7 +610,6 @@ Foam::splitVelocity::splitVelocity
     laplacian_(false),
     energySource_(false),
     particleOutput_(true),
-    segmentSet_(0),
     restarted_(false),
     stepLibraryTime_(0),
     totalLibraryTime_(0),
@@ -666,6 +666,20 @@ Foam::splitVelocity::splitVelocity
         FatalErrorInFunction
             << "the split-velocity method runs serially for now"
             << " (the particle velocity sampler is not parallel)"
+            << exit(FatalError);
+    }
+
+    // The particles are 2D (Eqs. 4-6 in the x-y plane) and the samplers take the cell
+    // centres' x and y: a mesh that is not one cell thick in z (3D, or 2D in x-z)
+    // would be coupled wrongly without a word
+    if (mesh_.nSolutionD() != 2 || mesh_.solutionD()[vector::Z] != -1)
+    {
+        FatalErrorInFunction
+            << "the split-velocity method needs a 2D mesh in the x-y plane, one cell"
+            << " thick in z with empty front and back patches; this mesh solves in "
+            << mesh_.nSolutionD() << " directions (solutionD " << mesh_.solutionD()
+            << ", z must be -1). Remove " << config
+            << " to run the stock solver on it"
             << exit(FatalError);
     }
 
