@@ -10,6 +10,8 @@ it. Conservation (the paper's Section II.C.2): the change of total mass and tota
 the domain must balance the boundary fluxes every step to the level stock rhoPimpleFoam
 reaches on the same case (within 3x of stock's worst step; both are set by the solver
 tolerances). The long run (50 core radii) is ./Allrun in the case: see its README.
+The same short run with PIMPLE { transonic yes; } (the phid path of the pressure
+equation) must hold the vortex and conserve relative to stock on that path.
 A restart from a written time reproduces the straight run to round-off.
 """
 
@@ -73,6 +75,47 @@ class CompressibleVortexShort(unittest.TestCase):
                 self.assertTrue(os.path.isfile(os.path.join(
                     case, "runs", "vpm-h0.1", ofcase.time_dirs(
                         os.path.join(case, "runs", "vpm-h0.1"))[-1], field)), field)
+
+    def test_transonic_path_holds_the_vortex_and_conserves_like_stock(self):
+        """PIMPLE { transonic yes; }: the pressure equation convects p with phid, which
+        must carry the hat flux (psi_f phi^) and the face force as the non-transonic
+        phiHbyA does. Same scene and measures as above; the targets are relative to stock
+        on the same mesh, since transonic's upwinded div(phid,p) smears the core's
+        pressure dip in both solvers (measured T dip: coupled 0.80, stock 0.53)."""
+        with ofcase.workdir("compressible-vortex-transonic") as tmp:
+            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
+                             os.path.join(tmp, "convected-vortex"))
+            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            ofcase.set_entry(case, "system/fvSolution", "transonic", "yes")
+            with open(os.path.join(case, "system", "fvSolution")) as f:
+                self.assertRegex(f.read(), r"PIMPLE\s*\{[^}]*\btransonic\s+yes;")
+            schemes = os.path.join(case, "system", "fvSchemes")
+            with open(schemes) as f:
+                text = f.read()
+            anchor = "    div(phi,K)      Gauss linear;\n"
+            self.assertIn(anchor, text)
+            with open(schemes, "w") as f:
+                f.write(text.replace(anchor, anchor + "    div(phid,p)     Gauss limitedLinear 1;\n"))
+            ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--only", "vpm-h0.1",
+                       "--distance", "0.5", "--every-step", log="Allrun", timeout=600)
+            res = rows(case, "results.csv")
+            tend = max(float(r["t"]) for r in res)
+            last = {r["variant"]: r for r in res if float(r["t"]) == tend}
+            vpm, stock = last["vpm-h0.1"], last["stock-h0.1"]
+            bal = {r["variant"]: r for r in rows(case, "balances.csv")}
+            print(f"\n  transonic, 5 r_c: coupled L2 {float(vpm['l2_error']):.4f}, peak "
+                  f"{float(vpm['peak_ratio']):.3f}, T dip {float(vpm['tdip_ratio']):.3f}; "
+                  f"stock L2 {float(stock['l2_error']):.3f}, peak "
+                  f"{float(stock['peak_ratio']):.3f}, T dip {float(stock['tdip_ratio']):.3f}")
+            self.assertGreater(float(stock["l2_error"]), 10 * float(vpm["l2_error"]))
+            self.assertGreaterEqual(float(vpm["peak_ratio"]), 0.97)
+            self.assertLessEqual(float(vpm["centre_error"]), 0.005)
+            self.assertLess(abs(float(vpm["tdip_ratio"]) - 1),
+                            abs(float(stock["tdip_ratio"]) - 1))
+            for what in ("mass_max", "energy_max"):
+                self.assertTrue(bal["stock-h0.1"][what] and bal["vpm-h0.1"][what], what)
+                self.assertLessEqual(float(bal["vpm-h0.1"][what]),
+                                     3 * float(bal["stock-h0.1"][what]), what)
 
 
 class Restart(unittest.TestCase):
