@@ -1,7 +1,10 @@
 """Where a coupled point lies against the stock error-versus-wall-time curve.
 
 The stock curve is the piecewise-linear interpolation, in log(wall time)-log(error), of
-the stock points sorted by wall time. A coupled point (w, e) is compared with the curve at
+the stock points sorted by wall time that are on the front: a stock point slower than
+another and no more accurate (a mesh that costs more and gains nothing, say a differently
+coarsened one) is not what stock can reach in its time, and a curve through it would rise
+and then be extended upward. A coupled point (w, e) is compared with the curve at
 its own wall time w: inside the stock points' range by interpolation, outside it by
 extending the nearest segment (flagged as an extrapolation). With a single stock point
 there is no curve: the point is 'below' if it is both faster and more accurate, 'above' if
@@ -24,14 +27,24 @@ def _clean(points):
             out[-1][1].append(e)
         else:
             out.append((w, [e]))
-    return [(w, math.exp(sum(math.log(x) for x in es) / len(es))) for w, es in out]
+    return [(w, es[0] if len(es) == 1 else math.exp(sum(math.log(x) for x in es) / len(es)))
+            for w, es in out]
+
+
+def _front(points):
+    """The cleaned stock points each more accurate than every faster one."""
+    out = []
+    for w, e in _clean(points):
+        if not out or e < out[-1][1]:
+            out.append((w, e))
+    return out
 
 
 def curve_at(stock, wall):
     """The stock curve's error at wall time `wall`: (error, how), how one of
     'interpolated', 'extrapolated-left', 'extrapolated-right', or (None, 'single'/'none')
-    when there are fewer than two stock points."""
-    pts = _clean(stock)
+    when there are fewer than two stock points on the front."""
+    pts = _front(stock)
     if len(pts) < 2:
         return None, ("single" if pts else "none")
     lw = math.log(wall)
@@ -51,8 +64,8 @@ def curve_at(stock, wall):
 def wall_at(stock, error):
     """The wall time at which the stock curve reaches `error`, interpolated in log-log
     between two stock points whose errors bracket it (None when no segment does, so no
-    extrapolation), on the first such segment."""
-    pts = _clean(stock)
+    extrapolation), on the first such segment of the front."""
+    pts = _front(stock)
     if error is None or error <= 0:
         return None
     for (w0, e0), (w1, e1) in zip(pts, pts[1:]):
@@ -80,8 +93,9 @@ def compare(stock, wall, error, tol=ON_TOLERANCE):
     ce, how = curve_at(pts, wall)
     res["how"] = how
     if ce is None:
-        if len(pts) == 1:
-            w0, e0 = pts[0]
+        front = _front(pts)
+        if len(front) == 1:
+            w0, e0 = front[0]
             if wall <= w0 and error <= e0:
                 res["verdict"] = "below"
             elif wall >= w0 and error >= e0:

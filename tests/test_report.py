@@ -150,6 +150,20 @@ class Curve(unittest.TestCase):
         self.assertEqual(curve.compare([(2.0, 0.5)], 1.0, 0.6)["verdict"], "undetermined")
         self.assertEqual(curve.compare([], 1.0, 0.6)["verdict"], "undetermined")
 
+    def test_a_dominated_stock_point_is_off_the_curve(self):
+        # The BVI's stock runs: coarse (24.9 s, 0.0215) and coarseup (26.0 s, 0.0462), slower
+        # and less accurate. A curve through both would rise and be extended upward, putting
+        # a coupled run at (84.9 s, 0.0235) "below" it; against coarse alone it is above.
+        stock = [(24.9, 0.0215), (26.0, 0.0462)]
+        c = curve.compare(stock, 84.9, 0.0235)
+        self.assertEqual((c["how"], c["verdict"]), ("single", "above"))
+        self.assertAlmostEqual(c["best"][0], 24.9)
+        self.assertAlmostEqual(c["best"][1], 0.0215)
+        self.assertEqual(curve.compare(stock, 20.0, 0.01)["verdict"], "below")
+        self.assertIsNone(curve.wall_at(stock, 0.03))
+        front = [(1.0, 0.8), (2.0, 0.9), (10.0, 0.5)]   # the middle point is off the front
+        self.assertAlmostEqual(curve.curve_at(front, math.sqrt(10.0))[0], math.sqrt(0.8 * 0.5))
+
     def test_wall_at_error(self):
         self.assertAlmostEqual(curve.wall_at(self.stock, math.sqrt(0.8 * 0.5)), math.sqrt(10.0))
         self.assertIsNone(curve.wall_at(self.stock, 0.1))   # below every stock error: no guess
