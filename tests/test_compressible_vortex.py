@@ -32,20 +32,29 @@ def rows(case, name):
         return list(csv.DictReader(f))
 
 
+def copy_and_run_short(tmp, edit=None):
+    """Copy the case (and its sibling, whose setupFields, analyse and foamfields it
+    borrows) into tmp, apply edit(case), run stock and coupled on h = r_c for 5 r_c with
+    every step written; return the case and, at the last time, the coupled and stock rows
+    of results.csv and the balances by variant."""
+    ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
+                     os.path.join(tmp, "convected-vortex"))
+    case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+    if edit:
+        edit(case)
+    ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--only", "vpm-h0.1",
+               "--distance", "0.5", "--every-step", log="Allrun", timeout=600)
+    res = rows(case, "results.csv")
+    tend = max(float(r["t"]) for r in res)
+    last = {r["variant"]: r for r in res if float(r["t"]) == tend}
+    bal = {r["variant"]: r for r in rows(case, "balances.csv")}
+    return case, last["vpm-h0.1"], last["stock-h0.1"], bal
+
+
 class CompressibleVortexShort(unittest.TestCase):
     def test_coupled_holds_the_vortex_and_conserves_like_stock(self):
         with ofcase.workdir("compressible-vortex") as tmp:
-            # The case borrows setupFields, analyse and foamfields from its sibling
-            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                             os.path.join(tmp, "convected-vortex"))
-            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
-            ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--only", "vpm-h0.1",
-                       "--distance", "0.5", "--every-step", log="Allrun", timeout=600)
-            res = rows(case, "results.csv")
-            tend = max(float(r["t"]) for r in res)
-            last = {r["variant"]: r for r in res if float(r["t"]) == tend}
-            vpm, stock = last["vpm-h0.1"], last["stock-h0.1"]
-            bal = {r["variant"]: r for r in rows(case, "balances.csv")}
+            case, vpm, stock, bal = copy_and_run_short(tmp)
             print(f"\n  5 r_c, h = r_c: coupled L2 {float(vpm['l2_error']):.4f}, peak "
                   f"{float(vpm['peak_ratio']):.3f}, centre {float(vpm['centre_error']):.4f}, "
                   f"T dip {float(vpm['tdip_ratio']):.3f}; stock L2 "
@@ -82,10 +91,7 @@ class CompressibleVortexShort(unittest.TestCase):
         phiHbyA does. Same scene and measures as above; the targets are relative to stock
         on the same mesh, since transonic's upwinded div(phid,p) smears the core's
         pressure dip in both solvers (measured T dip: coupled 0.80, stock 0.53)."""
-        with ofcase.workdir("compressible-vortex-transonic") as tmp:
-            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                             os.path.join(tmp, "convected-vortex"))
-            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+        def transonic(case):
             ofcase.set_entry(case, "system/fvSolution", "transonic", "yes")
             with open(os.path.join(case, "system", "fvSolution")) as f:
                 self.assertRegex(f.read(), r"PIMPLE\s*\{[^}]*\btransonic\s+yes;")
@@ -96,13 +102,9 @@ class CompressibleVortexShort(unittest.TestCase):
             self.assertIn(anchor, text)
             with open(schemes, "w") as f:
                 f.write(text.replace(anchor, anchor + "    div(phid,p)     Gauss limitedLinear 1;\n"))
-            ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--only", "vpm-h0.1",
-                       "--distance", "0.5", "--every-step", log="Allrun", timeout=600)
-            res = rows(case, "results.csv")
-            tend = max(float(r["t"]) for r in res)
-            last = {r["variant"]: r for r in res if float(r["t"]) == tend}
-            vpm, stock = last["vpm-h0.1"], last["stock-h0.1"]
-            bal = {r["variant"]: r for r in rows(case, "balances.csv")}
+
+        with ofcase.workdir("compressible-vortex-transonic") as tmp:
+            case, vpm, stock, bal = copy_and_run_short(tmp, transonic)
             print(f"\n  transonic, 5 r_c: coupled L2 {float(vpm['l2_error']):.4f}, peak "
                   f"{float(vpm['peak_ratio']):.3f}, T dip {float(vpm['tdip_ratio']):.3f}; "
                   f"stock L2 {float(stock['l2_error']):.3f}, peak "
