@@ -12,6 +12,9 @@ and C_l has risen again by the end (X_v = 0.8) by at least 0.3 of it. The couple
 must respond at least as strongly as stock on the same mesh, where the vortex diffuses
 (4 core radii per cell). Runs in under 2 minutes on 2 cores.
 
+The circulation kept within 3 r_c of the vortex centre one chord after the start: the
+particles keep it within 5% of the analytic vortex's, stock on the same mesh less than half.
+
 The coupled run is also the stability suite's transonic BVI (issue 6): it must complete
 with that response, at least as strong as stock's. Until stop 11 it stopped at X_v ~ 0.2
 (negative energy in the 0.2 m cells below the airfoil) and the test accepted a stop with a
@@ -70,7 +73,9 @@ class BviShort(unittest.TestCase):
         shutil.copytree(CASE, cls.case, ignore=shutil.ignore_patterns(
             "runs", "*.png", "lift.csv", "results.*", "__pycache__"))
         # Allrun exits non-zero when a solver stops; the histories say how far it got
-        ofcase.run(cls.case, "./Allrun", "--short", log="Allrun", timeout=900, check=False)
+        # fields every chord (X_v = -1, 0): analyse's circulation kept by the vortex
+        ofcase.run(cls.case, "./Allrun", "--short", "--write-every", "1", log="Allrun",
+                   timeout=900, check=False)
 
     @classmethod
     def tearDownClass(cls):
@@ -92,6 +97,24 @@ class BviShort(unittest.TestCase):
         stock = min(c for _, c in lift(self.case, "stock-test"))
         self.assertLessEqual(self.check_response(curve, "vpm-test"), stock,
                              "the coupled response is weaker than stock's")
+
+    def test_the_particles_keep_the_core_where_stock_loses_it(self):
+        """The circulation within 3 r_c of the vortex centre over the analytic 0.9 |Gamma|
+        (analyse's kept_circulation) at X_v = -1, one chord after the start, before the
+        airfoil: the particles carry it within 5% (measured 1.002), while stock on cells
+        of 4 r_c has lost more than half (measured 0.35)."""
+        kept = {}
+        with open(os.path.join(self.case, "results.csv")) as f:
+            for r in csv.DictReader(f):
+                kept[r["variant"]] = dict(
+                    (float(x.split(":")[0].split()[1]), float(x.split(":")[1]))
+                    for x in r["kept_circulation"].split(";") if x.strip())
+        print(f"\n  kept within 3 r_c at X_v = -1: stock {kept['stock-test'].get(-1.0)}, "
+              f"coupled {kept['vpm-test'].get(-1.0)}")
+        self.assertIn(-1.0, kept["vpm-test"])
+        self.assertIn(-1.0, kept["stock-test"])
+        self.assertLess(abs(kept["vpm-test"][-1.0] - 1), 0.05)
+        self.assertLess(kept["stock-test"][-1.0], 0.5)
 
 
 if __name__ == "__main__":
