@@ -98,6 +98,18 @@ class BviShort(unittest.TestCase):
         self.assertLessEqual(self.check_response(curve, "vpm-test"), stock,
                              "the coupled response is weaker than stock's")
 
+    def test_lift_csv_rows_are_at_their_x_v(self):
+        """Each lift.csv row's X_v label is the vortex position of its own times:
+        X_v = -2 + U t for the short runs (the labels were once 0.004 c off)."""
+        with open(os.path.join(self.case, "lift.csv")) as f:
+            rows = list(csv.DictReader(f))
+        self.assertTrue(rows)
+        for r in rows:
+            for v in ("stock-test", "vpm-test"):
+                if r.get("t_" + v):
+                    self.assertAlmostEqual(float(r["X_v"]), -2.0 + 272.25 * float(r["t_" + v]),
+                                           places=4, msg=f"{v} at X_v {r['X_v']}")
+
     def test_the_particles_keep_the_core_where_stock_loses_it(self):
         """The circulation within 3 r_c of the vortex centre over the analytic 0.9 |Gamma|
         (analyse's kept_circulation) at X_v = -1, one chord after the start, before the
