@@ -31,10 +31,15 @@ def _clean(points):
             for w, es in out]
 
 
-def _front(points):
+def points(stock):
+    """The usable stock points (a wall time and an error, both positive), sorted."""
+    return _clean(stock)
+
+
+def _front(stock):
     """The cleaned stock points each more accurate than every faster one."""
     out = []
-    for w, e in _clean(points):
+    for w, e in _clean(stock):
         if not out or e < out[-1][1]:
             out.append((w, e))
     return out

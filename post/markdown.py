@@ -38,7 +38,7 @@ def verdicts(scene):
             (w0, e0) = c["best"]
             rel = {"below": "is below and left of", "above": "is NOT below the stock curve: it is above and right of",
                    "undetermined": "cannot be placed: with one stock point there is no curve, and it is neither faster and more accurate nor slower and less accurate than"}[c["verdict"]]
-            only = "the only stock point" if len(stock) == 1 else "the only stock point on the front (every other is slower and no more accurate)"
+            only = "the only stock point" if len(curve.points(stock)) == 1 else "the only stock point on the front (every other is slower and no more accurate)"
             s = f"{pt} {rel} {only}, {by_point.get((w0, e0), 'stock')} ({_f(e0)} in {_wall(w0)})."
         else:
             where = {"interpolated": "interpolated between the stock points",

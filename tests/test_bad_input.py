@@ -110,5 +110,6 @@ class BadInput(unittest.TestCase):
             ofcase.shutil.rmtree(mesh)
             ofcase.shutil.move(saved, mesh)
 
+
 if __name__ == "__main__":
     unittest.main(verbosity=2)
