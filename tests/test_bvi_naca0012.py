@@ -23,6 +23,9 @@ named cause; with splitVelocity::reconstructFlux in place of fvc::reconstruct it
 """
 
 import csv
+import importlib.machinery
+import importlib.util
+import math
 import os
 import shutil
 import sys
@@ -43,6 +46,14 @@ def lift(case, variant):
             if r.get("Cl_" + variant):
                 out.append((float(r["X_v"]), float(r["Cl_" + variant])))
     return out
+
+
+def load_analyse(case):
+    """The case's analyse script as a module (its file has no .py)."""
+    loader = importlib.machinery.SourceFileLoader("bvi_analyse", os.path.join(case, "analyse"))
+    module = importlib.util.module_from_spec(importlib.util.spec_from_loader(loader.name, loader))
+    loader.exec_module(module)
+    return module
 
 
 def at(curve, x):
@@ -128,6 +139,38 @@ class BviShort(unittest.TestCase):
         self.assertLess(abs(kept["vpm-test"][-1.0] - 1), 0.05)
         self.assertLess(kept["stock-test"][-1.0], 0.5)
 
+    def test_vorticity_error_measures_what_it_says(self):
+        """analyse's vorticity_error, the paper's vorticity comparison at X_v = 0 (its
+        numbers for the full run are in the case README): on the coupled short run at
+        X_v = -1, against its own field through the nearest-cell lookup the error is zero;
+        against its own field plus 0.1 U/c it is 0.1 at every cell (max and RMS), with the
+        root of the sum of squares 0.1 sqrt(cells). The wake mask takes the cells near the
+        airfoil and behind its trailing edge, and not the vortex."""
+        analyse = load_analyse(self.case)
+        run = os.path.join(self.case, "runs", "vpm-test")
+        v = analyse.vortex_of(run)
+        t = (-1.0 - v["x"]) / analyse.U
+        window = (-1.6, 1.6, -0.8, 0.5)
+        own = analyse.run_reference(run, t, window)
+        self.assertIsNotNone(own, "no vorticity written at X_v = -1")
+        same = analyse.vorticity_error(run, t, own, window)
+        print(f"\n  vorticity_error against itself: {same}")
+        self.assertGreater(same["cells"], 100)
+        self.assertEqual(same["max"], 0.0)
+        shift = 0.1 * analyse.U
+        off = analyse.vorticity_error(run, t, lambda x, y: own(x, y) - shift, window)
+        self.assertEqual(off["cells"], same["cells"])
+        self.assertAlmostEqual(off["max"], 0.1, places=9)
+        self.assertAlmostEqual(off["rms"], 0.1, places=9)
+        self.assertAlmostEqual(off["l2"], 0.1 * math.sqrt(off["cells"]), places=9)
+        surface = analyse.naca0012_surface()
+        self.assertTrue(analyse.in_wake(0.5, 0.07, surface))    # 0.017 c above the surface
+        self.assertTrue(analyse.in_wake(1.5, 0.0, surface))     # behind the trailing edge
+        self.assertFalse(analyse.in_wake(0.5, 0.12, surface))   # 0.067 c above it
+        self.assertFalse(analyse.in_wake(-1.0, v["y"], surface))  # the vortex's path
+        away = analyse.vorticity_error(run, t, own, window,
+                                       keep=lambda x, y: not analyse.in_wake(x, y, surface))
+        self.assertLess(away["cells"], same["cells"])
 
 if __name__ == "__main__":
     unittest.main()
