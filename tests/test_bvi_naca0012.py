@@ -124,7 +124,7 @@ class BviShort(unittest.TestCase):
     def test_the_particles_keep_the_core_where_stock_loses_it(self):
         """The circulation within 3 r_c of the vortex centre over the analytic 0.9 |Gamma|
         (analyse's kept_circulation) at X_v = -1, one chord after the start, before the
-        airfoil: the particles carry it within 5% (measured 1.002), while stock on cells
+        airfoil: the particles carry it within 5% (measured 1.004), while stock on cells
         of 4 r_c has lost more than half (measured 0.35)."""
         kept = {}
         with open(os.path.join(self.case, "results.csv")) as f:
