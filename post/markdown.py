@@ -42,8 +42,8 @@ def verdicts(scene):
             s = f"{pt} {rel} {only}, {by_point.get((w0, e0), 'stock')} ({_f(e0)} in {_wall(w0)})."
         else:
             where = {"interpolated": "interpolated between the stock points",
-                     "extrapolated-left": "extrapolated: the coupled run is faster than every stock run",
-                     "extrapolated-right": "extrapolated: the coupled run is slower than every stock run"}[c["how"]]
+                     "extrapolated-left": "extrapolated: the coupled run is faster than every stock run; the extension falls no faster than wall^-2/3",
+                     "extrapolated-right": "extrapolated: the coupled run is slower than every stock run; the extension falls no faster than wall^-2/3, a second-order scheme's rate"}[c["how"]]
             at = f"the stock curve gives {_f(c['curve_error'])} at the same wall time ({where})"
             if c["verdict"] == "below":
                 s = f"{pt} lies below the stock curve: {at}, {c['ratio']:.3g}× its error"

@@ -26,17 +26,19 @@ def error_vs_wall(scene, out_png):
             ax.annotate(n, (w, e), textcoords="offset points", xytext=(5, 4), fontsize=8,
                         color="C0")
     # dashed extensions of the stock curve out to the coupled wall times
-    if len(pts) >= 2:
-        sp = [(p[0], p[1]) for p in pts]
-        lo = [v["wall_s"] for v in coupled if v["wall_s"] < pts[0][0]]
-        hi = [v["wall_s"] for v in coupled if v["wall_s"] > pts[-1][0]]
+    # (from the ends of the curve's front, with curve_at's limited slope)
+    sp = [(p[0], p[1]) for p in pts]
+    fr = curve.front(sp)
+    if len(fr) >= 2:
+        lo = [v["wall_s"] for v in coupled if v["wall_s"] < fr[0][0]]
+        hi = [v["wall_s"] for v in coupled if v["wall_s"] > fr[-1][0]]
         if lo:
             w = min(lo) / 1.3
-            ax.loglog([w, pts[0][0]], [curve.curve_at(sp, w)[0], pts[0][1]], "--", color="C0",
+            ax.loglog([w, fr[0][0]], [curve.curve_at(sp, w)[0], fr[0][1]], "--", color="C0",
                       lw=1, alpha=0.6, label="stock curve extended")
         if hi:
             w = max(hi) * 1.3
-            ax.loglog([pts[-1][0], w], [pts[-1][1], curve.curve_at(sp, w)[0]], "--", color="C0",
+            ax.loglog([fr[-1][0], w], [fr[-1][1], curve.curve_at(sp, w)[0]], "--", color="C0",
                       lw=1, alpha=0.6, label=None if lo else "stock curve extended")
     markers = ["s", "D", "^", "v", "P", "X", "*"]
     for i, v in enumerate(coupled):

@@ -164,6 +164,24 @@ class Curve(unittest.TestCase):
         front = [(1.0, 0.8), (2.0, 0.9), (10.0, 0.5)]   # the middle point is off the front
         self.assertAlmostEqual(curve.curve_at(front, math.sqrt(10.0))[0], math.sqrt(0.8 * 0.5))
 
+    def test_an_extension_falls_no_faster_than_second_order(self):
+        # The BVI's stock runs of stop 13: coarseup (26.9 s, 0.0462) ran faster than coarse
+        # (29.8 s, 0.0215), so both are on the front, with a log-log slope of -7.4 between
+        # them. Extended to the coupled run's 116.7 s that gave 9e-7; limited to the slope
+        # -2/3 of a second-order scheme it gives 0.0215 (116.7/29.8)^(-2/3).
+        stock = [(26.9, 0.0462), (29.8, 0.0215)]
+        e, how = curve.curve_at(stock, 116.7)
+        self.assertEqual(how, "extrapolated-right")
+        self.assertAlmostEqual(e, 0.0215 * (116.7 / 29.8) ** (-2.0 / 3.0), places=12)
+        self.assertEqual(curve.compare(stock, 116.7, 0.0211)["verdict"], "above")
+        self.assertEqual(curve.compare(stock, 116.7, 0.005)["verdict"], "below")
+        e, how = curve.curve_at(stock, 10.0)
+        self.assertEqual(how, "extrapolated-left")
+        self.assertAlmostEqual(e, 0.0462 * (10.0 / 26.9) ** (-2.0 / 3.0), places=12)
+        # a shallower segment is extended with its own slope
+        e, _ = curve.curve_at(self.stock, 1000.0)
+        self.assertAlmostEqual(e, 0.2 * (0.2 / 0.5) ** 1.0, places=12)
+
     def test_wall_at_error(self):
         self.assertAlmostEqual(curve.wall_at(self.stock, math.sqrt(0.8 * 0.5)), math.sqrt(10.0))
         self.assertIsNone(curve.wall_at(self.stock, 0.1))   # below every stock error: no guess
