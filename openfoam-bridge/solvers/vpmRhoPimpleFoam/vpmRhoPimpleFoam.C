@@ -77,6 +77,7 @@ int main(int argc, char *argv[])
     #include "initContinuityErrs.H"
     #include "createFields.H"
     #include "createFieldRefs.H"
+    #include "createSplitControls.H"
     #include "createRhoUfIfPresent.H"
 
     turbulence->validate();
