@@ -10,7 +10,7 @@ extending the nearest segment (flagged as an extrapolation) with its log-log slo
 to MAX_RATE. A stock scheme of second order on a 2D transient run pays h^-3 in cells and
 steps for an error of h^2, so its error falls no faster than wall^(-2/3); a steeper
 segment between two runs of nearly the same cost is noise, and extending it would put a
-stock error of 1e-7 at four times the cost (the BVI's stock coarse and coarseup, 27 and
+stock error of 1e-6 at four times the cost (the BVI's stock coarse and coarseup, 27 and
 30 s). With a single stock point
 there is no curve: the point is 'below' if it is both faster and more accurate, 'above' if
 both slower and less accurate, else 'undetermined'. Python stdlib only.
