@@ -36,6 +36,10 @@ pub struct SceneConfig {
     /// `[[vortex]]`: the initial vortices, one table each.
     #[serde(rename = "vortex")]
     pub vortices: Vec<VortexConfig>,
+    /// `[remesh]`: M4′ remeshing onto the lattice of the first vortex, as the coupled
+    /// solvers do; absent = never (the lattice then distorts after a few core turns).
+    #[serde(default)]
+    pub remesh: Option<RemeshConfig>,
     /// `[output]`: particle files; absent = write nothing.
     #[serde(default)]
     pub output: Option<OutputConfig>,
@@ -389,6 +393,25 @@ fn default_drop_below() -> f64 {
     1e-6
 }
 
+impl RemeshConfig {
+    fn check(&self) -> std::result::Result<(), Invalid> {
+        use Seg::Key;
+        if !(self.rotation.is_finite() && self.rotation >= 0.0) {
+            return Err(Invalid {
+                path: vec![Key("remesh"), Key("rotation")],
+                message: format!("must be finite and >= 0 (0 = never remesh), got {}", self.rotation),
+            });
+        }
+        if !(0.0..1.0).contains(&self.drop_below) {
+            return Err(Invalid {
+                path: vec![Key("remesh"), Key("drop_below")],
+                message: format!("must lie in [0, 1), got {}", self.drop_below),
+            });
+        }
+        Ok(())
+    }
+}
+
 impl Default for RemeshConfig {
     fn default() -> Self {
         RemeshConfig { rotation: one_radian(), drop_below: default_drop_below() }
@@ -477,19 +500,7 @@ impl CouplingConfig {
                 }
             }
         }
-        let r = &self.remesh;
-        if !(r.rotation.is_finite() && r.rotation >= 0.0) {
-            return Err(Invalid {
-                path: vec![Key("remesh"), Key("rotation")],
-                message: format!("must be finite and >= 0 (0 = never remesh), got {}", r.rotation),
-            });
-        }
-        if !(0.0..1.0).contains(&r.drop_below) {
-            return Err(Invalid {
-                path: vec![Key("remesh"), Key("drop_below")],
-                message: format!("must lie in [0, 1), got {}", r.drop_below),
-            });
-        }
+        self.remesh.check()?;
         if let Some(sd) = &self.seeding {
             check_seeding(sd)?;
         }
@@ -682,6 +693,17 @@ impl SceneConfig {
             return Err(Invalid { path: vec![Key("vortex")], message: "at least one [[vortex]] is needed".into() });
         }
         check_vortices(&self.vortices)?;
+        if let Some(r) = &self.remesh {
+            r.check()?;
+            // Remeshing merges the vortices' particles, so the pair's tracker (which follows
+            // each vortex's own particles) would lose them.
+            if self.vortices.len() > 1 && r.rotation > 0.0 {
+                return fail(
+                    vec![Key("remesh")],
+                    "is supported only for a single [[vortex]] (remeshing merges the vortices' particles)".into(),
+                );
+            }
+        }
 
         if let Some(o) = &self.output {
             if o.dir.as_os_str().is_empty() {

@@ -21,6 +21,7 @@ use crate::config::{SceneConfig, VortexConfig, VortexKind};
 use crate::diffusion::Diffusion;
 use crate::error::{Result, VpmError};
 use crate::integrate::{ExternalVelocity, FreeStream, NoExternal, Stepper};
+use crate::remesh::{Lattice, Schedule};
 use crate::vorticity::{relative_l2, vorticity_at};
 use crate::{induce, io, Particles};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -252,6 +253,8 @@ pub struct SceneReport {
     pub output_dir: Option<PathBuf>,
     /// Wall-clock seconds of the time loop.
     pub seconds: f64,
+    /// Remeshes done (`[remesh]`; 0 without it).
+    pub remeshes: usize,
 }
 
 /// Γ-weighted centroid of each of the first `n` labels.
@@ -363,6 +366,12 @@ pub fn run_scene(cfg: &SceneConfig, progress: bool) -> Result<SceneReport> {
     let mut tracker = is_pair.then(|| PairTracker::new(&particles, &labels));
     let separation_start = if is_pair { PairTracker::line(&particles, &labels).1 } else { 0.0 };
     let start = Invariants::of(&particles);
+    // As the coupled solvers do: back onto the first vortex's lattice (src/remesh.rs).
+    let mut remesher = cfg.remesh.map(|r| {
+        let origin = (cfg.vortices[0].x, cfg.vortices[0].y);
+        (Lattice { origin, h, sigma, drop_below: r.drop_below }, Schedule::new(r.rotation))
+    });
+    let mut remeshes = 0;
 
     let bar = ProgressBar::with_draw_target(
         Some(steps as u64),
@@ -386,6 +395,12 @@ pub fn run_scene(cfg: &SceneConfig, progress: bool) -> Result<SceneReport> {
     for n in 0..steps {
         let t = n as f64 * dt;
         stepper.step(&mut particles, t, dt, ext)?;
+        if let Some((lattice, schedule)) = remesher.as_mut() {
+            if schedule.after_step(&particles, dt, opts.tol)? {
+                particles = lattice.remesh(&particles)?;
+                remeshes += 1;
+            }
+        }
         if let Some(tr) = tracker.as_mut() {
             tr.update(&particles, &labels);
         }
@@ -437,6 +452,7 @@ pub fn run_scene(cfg: &SceneConfig, progress: bool) -> Result<SceneReport> {
         files_written: writer.as_ref().map_or(0, |w| w.written),
         output_dir: writer.map(|w| w.dir),
         seconds,
+        remeshes,
     })
 }
 
@@ -493,6 +509,9 @@ impl fmt::Display for SceneReport {
             "scene {}: {} particles, {} steps of dt = {:.6e} s to t = {:.6} s, nu = {:.3e} m^2/s ({:.2} s)",
             self.name, self.particles, self.steps, self.dt, self.t_end, self.nu, self.seconds
         )?;
+        if self.remeshes > 0 {
+            writeln!(f, "  remeshed onto the lattice {} times (M4′, [remesh])", self.remeshes)?;
+        }
         let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b.abs() } else { a - b };
         let (s, e) = (&self.start, &self.end);
         writeln!(f, "  {:<22} {:>16} {:>16} {:>12}", "quantity", "start", "end", "rel. change")?;
@@ -595,6 +614,46 @@ mod tests {
         assert!((w / want - 1.0).abs() < 1e-5, "{w} vs {want}");
         // Not the unblurred peak.
         assert!((w / lamb_oseen_vorticity(2.0, 0.01, 0.0) - 1.0).abs() > 0.05);
+    }
+
+    /// A fast-spinning core over many turns (the compressible vortex case's particles, 75
+    /// steps, about 9 rad): without `[remesh]` the lattice distorts and the vorticity error
+    /// against the exact field grows past 5%; remeshed every radian it stays within 1%,
+    /// with the circulation kept.
+    #[test]
+    fn remeshing_keeps_a_spinning_scene_accurate() {
+        let run = |remesh: &str| {
+            let cfg = scene(&format!(
+                "[time]\ndt = 1.919017e-4\nsteps = 75\n[fmm]\ntol = 1e-4\n\
+                 [particles]\nspacing = 0.03\noverlap = 1.0\n{remesh}\
+                 [[vortex]]\nkind = \"lamb-oseen\"\nx = 0\ny = 0\ngamma = 52.11\ncore_radius = 0.1\n"
+            ));
+            let r = run_scene(&cfg, false).unwrap();
+            let err = match r.accuracy {
+                Some(Accuracy::LambOseen { vorticity_error, .. }) => vorticity_error,
+                other => panic!("expected a Lamb–Oseen check, got {other:?}"),
+            };
+            (err, r.remeshes, r.end.circulation / r.start.circulation - 1.0)
+        };
+        let (distorted, n, _) = run("");
+        assert_eq!(n, 0);
+        let (remeshed, n, dg) = run("[remesh]\nrotation = 1.0\n");
+        assert!((7..=11).contains(&n), "{n} remeshes");
+        assert!(dg.abs() < 1e-5, "circulation changed by {dg}");
+        assert!(distorted > 0.05, "without remeshing: {distorted}");
+        assert!(remeshed < 0.01, "remeshed: {remeshed}");
+    }
+
+    #[test]
+    fn remeshing_a_pair_is_refused_by_name() {
+        let text = "[time]\ndt = 0.01\nsteps = 1\n[particles]\nspacing = 0.02\nsigma = 0.02\n[remesh]\n\
+                    [[vortex]]\nkind = \"point\"\nx = 0\ny = 0\ngamma = 1.0\n\
+                    [[vortex]]\nkind = \"point\"\nx = 1\ny = 0\ngamma = 1.0\n";
+        let e = SceneConfig::from_toml_str(text, Path::new("pair.toml")).unwrap_err().to_string();
+        assert!(e.contains("pair.toml") && e.contains("remesh") && e.contains("single"), "{e}");
+        let bad = text.replace("[remesh]\n", "[remesh]\nrotation = -1\n");
+        let e = SceneConfig::from_toml_str(&bad, Path::new("pair.toml")).unwrap_err().to_string();
+        assert!(e.contains("remesh.rotation") && e.contains("-1"), "{e}");
     }
 
     #[test]

@@ -776,7 +776,8 @@ mod tests {
         let err = sd.check_dt(0.02, 0.01).unwrap_err().to_string();
         assert!(err.contains("Eq. 26"), "{err}");
         // Seeding every other step: h covers two steps
-        let sd2 = Seeder::new(SeedingConfig { u_ref: Some(1.0), every: 2, ..cfg }, 0.02, 0.04, &cx, &cy, &size).unwrap();
+        let sd2 =
+            Seeder::new(SeedingConfig { u_ref: Some(1.0), every: 2, ..cfg }, 0.02, 0.04, &cx, &cy, &size).unwrap();
         assert!(sd2.check_dt(0.02, 0.01).is_ok());
         assert!(sd2.check_dt(0.02, 0.02).is_err());
     }

@@ -5,7 +5,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rust_vpm::config::SceneConfig;
+use rust_vpm::config::{CouplingConfig, SceneConfig};
 use rust_vpm::scene::{build_scene, lamb_oseen_vorticity, run_scene, Accuracy};
 use rust_vpm::vorticity::relative_l2;
 use rust_vpm::{vorticity_at, Diffusion, EvalOptions, Method, NoExternal, Particles, Stepper, VpmError};
@@ -314,12 +314,30 @@ fn config_error(text: &str) -> (usize, usize, String) {
 #[test]
 fn shipped_scenes_load() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes");
-    for name in ["lamb-oseen.toml", "corotating-pair.toml"] {
+    for name in ["lamb-oseen.toml", "corotating-pair.toml", "lamb-oseen-remeshed.toml"] {
         let cfg = SceneConfig::from_file(&dir.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
         let n = build_scene(&cfg).unwrap().particles.len();
         assert!(n > 100 && n < 3000, "{name}: {n} particles");
     }
     assert!(SceneConfig::from_toml_str(BASE, Path::new("base.toml")).is_ok());
+}
+
+/// `lamb-oseen-remeshed.toml` is the compressible vortex case's particles alone: the same
+/// vortex, lattice, core, remeshing and free stream as the case's vpmProperties.toml, so
+/// that what it measures is what the case's particles contribute.
+#[test]
+fn remeshed_scene_mirrors_the_compressible_vortex_case() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scene = SceneConfig::from_file(&root.join("scenes/lamb-oseen-remeshed.toml")).unwrap();
+    let case = root.join("../cases/compressible-vortex/constant/vpmProperties.toml");
+    let case = CouplingConfig::from_file(&case).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(scene.particles.spacing, case.particles.spacing);
+    assert_eq!(scene.particles.sigma(), case.particles.sigma());
+    assert_eq!(scene.remesh.map(|r| r.rotation), Some(case.remesh.rotation));
+    assert_eq!(scene.vortices, case.vortices);
+    let (fs, fc) = (scene.free_stream.unwrap(), case.free_stream.unwrap());
+    assert_eq!((fs.u, fs.v), (fc.u, fc.v));
+    assert!(scene.diffusion.is_none() && !case.diffusion.enabled);
 }
 
 #[test]
