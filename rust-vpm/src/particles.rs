@@ -108,11 +108,16 @@ impl Particles {
 
     /// Linear impulse I = Σ Γ_i (y_i, −x_i) (m³/s): conserved by an unbounded inviscid flow.
     pub fn linear_impulse(&self) -> [f64; 2] {
+        self.linear_impulse_about((0.0, 0.0))
+    }
+
+    /// I with positions measured from `origin` (m): I(0) − Γ_total (o_y, −o_x).
+    pub fn linear_impulse_about(&self, origin: (f64, f64)) -> [f64; 2] {
         let mut ix = 0.0;
         let mut iy = 0.0;
         for i in 0..self.len() {
-            ix += self.gamma[i] * self.y[i];
-            iy -= self.gamma[i] * self.x[i];
+            ix += self.gamma[i] * (self.y[i] - origin.1);
+            iy -= self.gamma[i] * (self.x[i] - origin.0);
         }
         [ix, iy]
     }
@@ -120,6 +125,17 @@ impl Particles {
     /// Angular impulse A = Σ Γ_i |x_i|² (m⁴/s): conserved by inviscid self-induced motion;
     /// grows by 4νΓ_total per unit time under viscous diffusion.
     pub fn angular_impulse(&self) -> f64 {
-        (0..self.len()).map(|i| self.gamma[i] * (self.x[i] * self.x[i] + self.y[i] * self.y[i])).sum()
+        self.angular_impulse_about((0.0, 0.0))
+    }
+
+    /// A with positions measured from `origin` (m), summed directly: far from the origin
+    /// the shifted form A(0) − 2o·ΣΓx + |o|²Γ would cancel most of its digits.
+    pub fn angular_impulse_about(&self, origin: (f64, f64)) -> f64 {
+        (0..self.len())
+            .map(|i| {
+                let (x, y) = (self.x[i] - origin.0, self.y[i] - origin.1);
+                self.gamma[i] * (x * x + y * y)
+            })
+            .sum()
     }
 }

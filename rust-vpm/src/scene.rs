@@ -190,10 +190,17 @@ pub struct Invariants {
 
 impl Invariants {
     pub fn of(p: &Particles) -> Self {
+        Self::about(p, (0.0, 0.0))
+    }
+
+    /// The same sums with positions taken from `origin` (m). A free stream carries every
+    /// particle along; about the origin it carries (u∞t), the impulses are those of the
+    /// self-induced motion, which conserves them (and the angular one grows by 4νΓt).
+    pub fn about(p: &Particles, origin: (f64, f64)) -> Self {
         Invariants {
             circulation: p.total_circulation(),
-            linear_impulse: p.linear_impulse(),
-            angular_impulse: p.angular_impulse(),
+            linear_impulse: p.linear_impulse_about(origin),
+            angular_impulse: p.angular_impulse_about(origin),
         }
     }
 }
@@ -446,8 +453,8 @@ pub fn run_scene(cfg: &SceneConfig, progress: bool) -> Result<SceneReport> {
         t_end,
         nu,
         start,
-        end: Invariants::of(&particles),
-        angular_impulse_growth_exact: free_stream.is_none().then_some(4.0 * nu * start.circulation * t_end),
+        end: Invariants::about(&particles, free_stream.map_or((0.0, 0.0), |f| (f.u * t_end, f.v * t_end))),
+        angular_impulse_growth_exact: Some(4.0 * nu * start.circulation * t_end),
         accuracy,
         files_written: writer.as_ref().map_or(0, |w| w.written),
         output_dir: writer.map(|w| w.dir),
@@ -642,6 +649,31 @@ mod tests {
         assert!(dg.abs() < 1e-5, "circulation changed by {dg}");
         assert!(distorted > 0.05, "without remeshing: {distorted}");
         assert!(remeshed < 0.01, "remeshed: {remeshed}");
+    }
+
+    /// With a free stream the end invariants are taken about the origin it carried along:
+    /// there the self-induced motion conserves both impulses, and the report says so.
+    #[test]
+    fn invariants_of_a_carried_vortex_are_taken_in_its_frame() {
+        let cfg = scene(
+            "[time]\ndt = 0.01\nsteps = 10\n[fmm]\nmethod = \"direct\"\n\
+             [particles]\nspacing = 0.02\nsigma = 0.02\n[free_stream]\nu = 3.0\nv = -1.0\n\
+             [[vortex]]\nkind = \"lamb-oseen\"\nx = 0.2\ny = 0.1\ngamma = 1.0\ncore_radius = 0.1\n",
+        );
+        let r = run_scene(&cfg, false).unwrap();
+        let (s, e) = (r.start, r.end);
+        // The impulse of the circulation displaced by the core, √(AΓ), sets the scale.
+        let scale = (s.angular_impulse * s.circulation).sqrt();
+        for c in 0..2 {
+            assert!((e.linear_impulse[c] - s.linear_impulse[c]).abs() < 1e-12 * scale, "{e:?} vs {s:?}");
+        }
+        assert!((e.angular_impulse / s.angular_impulse - 1.0).abs() < 1e-6, "{e:?} vs {s:?}");
+        // About a point o the linear impulse is I(0) − Γ(o_y, −o_x).
+        let p = build_scene(&cfg).unwrap().particles;
+        let (i0, io) = (Invariants::of(&p), Invariants::about(&p, (0.3, -0.1)));
+        assert!((io.linear_impulse[0] - (i0.linear_impulse[0] + 0.1 * i0.circulation)).abs() < 1e-12);
+        assert!((io.linear_impulse[1] - (i0.linear_impulse[1] + 0.3 * i0.circulation)).abs() < 1e-12);
+        assert_eq!(r.angular_impulse_growth_exact, Some(0.0));
     }
 
     #[test]
