@@ -46,14 +46,18 @@ class Components(unittest.TestCase):
     def tearDownClass(cls):
         cls._tmp.__exit__(None, None, None)
 
-    def rerun(self, case, solver, extra):
-        """Rerun the prepared variant with `extra` appended to its vpmProperties.toml."""
+    def rerun(self, case, solver, extra, remesh=True):
+        """Rerun the prepared variant with `extra` appended to its vpmProperties.toml
+        (and, with remesh=False, its [remesh] rotation set to 0: never)."""
         run = os.path.join(case, "runs", "vpm-h0.1")
         toml = os.path.join(run, "constant", "vpmProperties.toml")
         if not os.path.exists(toml + ".orig"):
             os.rename(toml, toml + ".orig")
         with open(toml + ".orig") as f:
             text = f.read()
+        if not remesh:
+            text, n = re.subn(r"(?m)^rotation\s*=.*$", "rotation = 0", text)
+            self.assertEqual(n, 1, "no [remesh] rotation in " + toml)
         ofcase.write_file(run, "constant/vpmProperties.toml", text + "\n" + extra)
         for name in ofcase.time_dirs(run, include_zero=False):
             ofcase.shutil.rmtree(os.path.join(run, name))
@@ -75,8 +79,11 @@ class Components(unittest.TestCase):
         self.assertGreater(counters(text)["laplacian"], 0)
 
     def test_energy_source_off_skips_the_cell_gradient(self):
-        _, on = self.rerun(self.cvx, "vpmRhoPimpleFoam", "")
-        _, off = self.rerun(self.cvx, "vpmRhoPimpleFoam", '[sources]\nenergy = "off"\n')
+        # Without remeshing: the source changes the flow, and a remesh can then keep a
+        # node or two more or fewer near drop_below, whose evaluations would differ too
+        _, on = self.rerun(self.cvx, "vpmRhoPimpleFoam", "", remesh=False)
+        _, off = self.rerun(self.cvx, "vpmRhoPimpleFoam", '[sources]\nenergy = "off"\n',
+                            remesh=False)
         self.assertIn("energy source off", off)
         c_on, c_off = counters(on), counters(off)
         # The cell set with the gradient (4,000 cells, once per step and outer corrector
