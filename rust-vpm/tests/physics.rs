@@ -340,6 +340,33 @@ fn remeshed_scene_mirrors_the_compressible_vortex_case() {
     assert!(scene.diffusion.is_none() && !case.diffusion.enabled);
 }
 
+/// What the remeshed scene measures, and why the case changed its particles: over 50 r_c
+/// the case's particles alone (0.2 r_c, a remesh per half radian) stay within 1.5 % of the
+/// exact vortex (1.1 % measured), where the earlier ones (0.3 r_c, a remesh per radian)
+/// drift past it (1.8 %).
+#[test]
+fn remeshed_scene_keeps_the_case_particles_accurate_over_fifty_core_radii() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("scenes/lamb-oseen-remeshed.toml")).unwrap();
+    let error = |text: &str| {
+        let cfg = SceneConfig::from_toml_str(text, Path::new("lamb-oseen-remeshed.toml")).unwrap();
+        let r = run_scene(&cfg, false).unwrap();
+        match r.accuracy {
+            Some(Accuracy::LambOseen { vorticity_error, peak, peak_exact, .. }) => {
+                (vorticity_error, peak / peak_exact - 1.0, r.remeshes)
+            }
+            other => panic!("expected a Lamb–Oseen check, got {other:?}"),
+        }
+    };
+    let (now, peak, remeshes) = error(&text);
+    assert!(now < 0.015 && peak.abs() < 0.02, "0.2 r_c: error {now}, peak {peak}");
+    assert!(remeshes > 30, "{remeshes} remeshes");
+    let before = text.replace("spacing = 0.02 ", "spacing = 0.03 ").replace("rotation = 0.5 ", "rotation = 1.0 ");
+    assert_ne!(before, text);
+    let (then, _, _) = error(&before);
+    assert!(then > 0.015, "0.3 r_c: error {then}");
+}
+
 #[test]
 fn unknown_key_is_reported_at_its_line_and_column() {
     let text = BASE.replace("sigma = 0.02", "sigma = 0.02\n   sigmaa = 0.03");
