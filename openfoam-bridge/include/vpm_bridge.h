@@ -95,6 +95,15 @@ int vpm_point_set_create(VpmSolver* solver, size_t m, const double* x, const dou
 int vpm_point_set_update(VpmSolver* solver, size_t id, double time);
 int vpm_point_set_velocity(const VpmSolver* solver, size_t id, size_t m, double* u, double* v);
 int vpm_point_set_vorticity(const VpmSolver* solver, size_t id, size_t m, double* omega);
+/* The core's enthalpy dip carried by the particles (rust_vpm::dip; docs/coupling.md,
+ * "The core's thermodynamic dip"): whether they carry one; h^ (J/kg) at n points; and the
+ * face value of h^ at n faces (centre x, y; unit normal nx, ny; distance h between the
+ * face's cell centres along the normal, m) that makes the finite-volume flux difference
+ * the point derivative of h^ at the cell centres. Zero without a dip. */
+int vpm_has_enthalpy_dip(const VpmSolver* solver, int* yes);
+int vpm_enthalpy_dip(const VpmSolver* solver, size_t n, const double* x, const double* y, double* out);
+int vpm_face_enthalpy_dip(const VpmSolver* solver, size_t n, const double* x, const double* y,
+                          const double* nx, const double* ny, const double* h, double* out);
 /* f = -s_m(u^) + nu Lap(u^) (Eq. 14, per unit mass) with u~ at the points (previous level);
  * needs a set with VPM_WANT_GRADIENT | VPM_WANT_LAPLACIAN updated after a vpm_advance. */
 int vpm_point_set_sources(const VpmSolver* solver, size_t id, size_t m,

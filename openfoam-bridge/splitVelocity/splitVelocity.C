@@ -659,6 +659,7 @@ Foam::splitVelocity::splitVelocity
         return;
     }
     vpm_ = vpm;
+    current_ = this;
     if (Pstream::parRun())
     {
         FatalErrorInFunction
@@ -878,7 +879,108 @@ Foam::splitVelocity::splitVelocity
 
 Foam::splitVelocity::~splitVelocity()
 {
+    if (current_ == this)
+    {
+        current_ = nullptr;
+    }
     vpm_destroy(vpm_);
+}
+
+
+const Foam::splitVelocity* Foam::splitVelocity::current_ = nullptr;
+
+
+bool Foam::splitVelocity::hasEnthalpyDip() const
+{
+    int yes = 0;
+    if (active())
+    {
+        check(vpm_has_enthalpy_dip(vpm_, &yes), "enthalpy dip");
+    }
+    return yes != 0;
+}
+
+
+const Foam::volScalarField& Foam::splitVelocity::cellEnthalpyDip() const
+{
+    if (!cellDipPtr_.valid())
+    {
+        cellDipPtr_.reset
+        (
+            new volScalarField
+            (
+                IOobject("enthalpyDip", mesh_.time().timeName(), mesh_),
+                mesh_,
+                dimensionedScalar("zero", dimEnergy/dimMass, Zero)
+            )
+        );
+        if (hasEnthalpyDip())
+        {
+            volScalarField& dip = cellDipPtr_.ref();
+            std::vector<double> x, y;
+            xy(mesh_.C().primitiveField(), x, y);
+            check
+            (
+                vpm_enthalpy_dip(vpm_, x.size(), x.data(), y.data(), dip.primitiveFieldRef().begin()),
+                "enthalpy dip at the cell centres"
+            );
+            forAll(dip.boundaryField(), patchi)
+            {
+                fvPatchScalarField& pf = dip.boundaryFieldRef()[patchi];
+                if (pf.empty())
+                {
+                    continue;
+                }
+                xy(mesh_.boundary()[patchi].Cf(), x, y);
+                scalarField values(pf.size());
+                check
+                (
+                    vpm_enthalpy_dip(vpm_, x.size(), x.data(), y.data(), values.begin()),
+                    "enthalpy dip at the boundary faces"
+                );
+                pf == values;
+            }
+        }
+    }
+    return cellDipPtr_();
+}
+
+
+const Foam::scalarField& Foam::splitVelocity::faceEnthalpyDip() const
+{
+    if (!faceDipPtr_.valid())
+    {
+        const label n = mesh_.nInternalFaces();
+        faceDipPtr_.reset(new scalarField(n, Zero));
+        if (hasEnthalpyDip() && n > 0)
+        {
+            const vectorField& C = mesh_.C().primitiveField();
+            const labelUList& own = mesh_.owner();
+            const labelUList& nei = mesh_.neighbour();
+            std::vector<double> x(n), y(n), nx(n), ny(n), h(n);
+            forAll(own, facei)
+            {
+                const vector nf = mesh_.Sf()[facei]/mesh_.magSf()[facei];
+                const point& cf = mesh_.Cf()[facei];
+                x[facei] = cf.x();
+                y[facei] = cf.y();
+                nx[facei] = nf.x();
+                ny[facei] = nf.y();
+                // The cells' spacing along the normal: the step of the face value's sums
+                h[facei] = mag((C[nei[facei]] - C[own[facei]]) & nf);
+            }
+            check
+            (
+                vpm_face_enthalpy_dip
+                (
+                    vpm_, n, x.data(), y.data(), nx.data(), ny.data(), h.data(),
+                    faceDipPtr_.ref().begin()
+                ),
+                "enthalpy dip at the faces"
+            );
+        }
+    }
+    return faceDipPtr_();
 }
 
 
@@ -932,6 +1034,8 @@ void Foam::splitVelocity::correct()
         phaseTime_[3] = sampler.seconds;
     }
     phaseTime_[0] = clock.elapsedTime();
+    cellDipPtr_.clear();
+    faceDipPtr_.clear();
 
     // u^, phi^ and the source at t^(n+1), with u~ of t^n in the source
     evaluate(runTime.value(), true);

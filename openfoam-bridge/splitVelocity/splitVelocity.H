@@ -153,6 +153,15 @@ class splitVelocity
         //- Patches whose velocity condition fixes the value
         labelList fixedValuePatches_;
 
+        //- The particles' enthalpy dip h^ [J/kg] at the cell centres and boundary
+        //  faces, and its face values at the internal faces (enthalpyDip); valid until
+        //  the particles next move (correct)
+        mutable autoPtr<volScalarField> cellDipPtr_;
+        mutable autoPtr<scalarField> faceDipPtr_;
+
+        //- The active object, for the vpmDip interpolation scheme (one per run)
+        static const splitVelocity* current_;
+
         //- Wall time spent in the library this step and in total [s]
         scalar stepLibraryTime_;
         scalar totalLibraryTime_;
@@ -368,6 +377,23 @@ public:
 
         //- Total vorticity: curl of u~ plus omega^ of the particles at cell centres
         tmp<volVectorField> vorticity() const;
+
+        //- The active coupling of this run, or null (read by the vpmDip scheme)
+        static const splitVelocity* current()
+        {
+            return current_;
+        }
+
+        //- Do the particles carry the core's enthalpy dip (rust_vpm::dip)?
+        bool hasEnthalpyDip() const;
+
+        //- The particles' enthalpy dip h^ [J/kg] at the cell centres (and at the
+        //  boundary faces), and its face values at the internal faces: those whose
+        //  flux difference is the derivative of h^ at the cell centres, where point
+        //  values of h^ would lag (rust_vpm::dip; docs/coupling.md, "The core's
+        //  thermodynamic dip"). Evaluated once per particle move.
+        const volScalarField& cellEnthalpyDip() const;
+        const scalarField& faceEnthalpyDip() const;
 
         //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write times
         void write();

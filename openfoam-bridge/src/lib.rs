@@ -852,6 +852,61 @@ pub extern "C" fn vpm_point_set_vorticity(solver: *const VpmSolver, id: usize, m
     })
 }
 
+/// Whether the particles carry an enthalpy dip (1) or not (0): `rust_vpm::dip`.
+#[no_mangle]
+pub extern "C" fn vpm_has_enthalpy_dip(solver: *const VpmSolver, yes: *mut c_int) -> c_int {
+    guard("vpm_has_enthalpy_dip", || {
+        *arg_mut(yes, "yes")? = c_int::from(arg(solver, "solver")?.coupler.particles().has_h_dip());
+        Ok(())
+    })
+}
+
+/// The particles' enthalpy dip ĥ (J/kg) at `n` points (x, y) (m).
+#[no_mangle]
+pub extern "C" fn vpm_enthalpy_dip(
+    solver: *const VpmSolver,
+    n: usize,
+    x: *const f64,
+    y: *const f64,
+    out: *mut f64,
+) -> c_int {
+    guard("vpm_enthalpy_dip", || {
+        let p = arg(solver, "solver")?.coupler.particles();
+        let h = rust_vpm::dip::enthalpy_dip_at(p, slice(x, n, "x")?, slice(y, n, "y")?)?;
+        slice_mut(out, n, "out")?.copy_from_slice(&h);
+        Ok(())
+    })
+}
+
+/// The face value of the particles' enthalpy dip (J/kg) at `n` faces: centre (x, y) (m),
+/// unit normal (nx, ny), distance h (m) between the face's two cell centres along the
+/// normal (`rust_vpm::dip::face_enthalpy_dip`).
+#[no_mangle]
+pub extern "C" fn vpm_face_enthalpy_dip(
+    solver: *const VpmSolver,
+    n: usize,
+    x: *const f64,
+    y: *const f64,
+    nx: *const f64,
+    ny: *const f64,
+    h: *const f64,
+    out: *mut f64,
+) -> c_int {
+    guard("vpm_face_enthalpy_dip", || {
+        let p = arg(solver, "solver")?.coupler.particles();
+        let f = rust_vpm::dip::face_enthalpy_dip(
+            p,
+            slice(x, n, "x")?,
+            slice(y, n, "y")?,
+            slice(nx, n, "nx")?,
+            slice(ny, n, "ny")?,
+            slice(h, n, "h")?,
+        )?;
+        slice_mut(out, n, "out")?.copy_from_slice(&f);
+        Ok(())
+    })
+}
+
 /// The momentum source f = −s_m(û) + ν∇²û (m/s², Eq. 14) at the points of set `id`
 /// (created with gradient and Laplacian, updated after a `vpm_advance`), with ũ (m/s) at
 /// the points from the previous level.

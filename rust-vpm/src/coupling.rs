@@ -143,10 +143,7 @@ impl Coupler {
         p.validate()?;
         self.rates = None;
         self.own = None;
-        self.particles.x.extend_from_slice(&p.x);
-        self.particles.y.extend_from_slice(&p.y);
-        self.particles.gamma.extend_from_slice(&p.gamma);
-        self.particles.sigma.extend_from_slice(&p.sigma);
+        self.particles.extend(p);
         Ok(())
     }
 
@@ -263,10 +260,11 @@ impl Coupler {
                 p.y[k] = p.y[i];
                 p.gamma[k] = p.gamma[i];
                 p.sigma[k] = p.sigma[i];
+                p.h_dip[k] = p.h_dip[i];
                 k += 1;
             }
         }
-        for col in [&mut p.x, &mut p.y, &mut p.gamma, &mut p.sigma] {
+        for col in [&mut p.x, &mut p.y, &mut p.gamma, &mut p.sigma, &mut p.h_dip] {
             col.truncate(k);
         }
         if k < n {

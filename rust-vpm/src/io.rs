@@ -16,13 +16,26 @@ use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 const PARTICLE_COLUMNS: [&str; 4] = ["x", "y", "gamma", "sigma"];
+const PARTICLE_COLUMNS_DIP: [&str; 5] = ["x", "y", "gamma", "sigma", "h_dip"];
 const TARGET_COLUMNS: [&str; 2] = ["x", "y"];
 
-/// Read particles from CSV (header naming `x,y,gamma,sigma` in any order) or `.npy`
-/// (float64, shape (N,4), columns x, y, gamma, sigma, C or Fortran order).
+/// Read particles from CSV (header naming `x,y,gamma,sigma` in any order, and optionally
+/// `h_dip`, the enthalpy-dip strength of [`crate::dip`]) or `.npy` (float64, shape (N,4),
+/// columns x, y, gamma, sigma, C or Fortran order).
 pub fn read_particles(path: &Path) -> Result<Particles> {
+    if !is_npy(path) && csv_header_has(path, "h_dip")? {
+        let [x, y, gamma, sigma, h_dip] = read_table(path, &PARTICLE_COLUMNS_DIP)?;
+        return Particles::from_columns(x, y, gamma, sigma)?.with_h_dip(h_dip);
+    }
     let [x, y, gamma, sigma] = read_table(path, &PARTICLE_COLUMNS)?;
     Particles::from_columns(x, y, gamma, sigma)
+}
+
+/// Does the first line that is not a `#` comment name `column`?
+fn csv_header_has(path: &Path, column: &str) -> Result<bool> {
+    let text = fs::read_to_string(path).map_err(|e| VpmError::io(path, e))?;
+    let header = text.lines().find(|l| !l.trim_start().starts_with('#')).unwrap_or("");
+    Ok(header.split(',').any(|c| c.trim() == column))
 }
 
 /// Read target points from CSV (header `x,y`) or `.npy` (float64, shape (M,2)).
@@ -41,9 +54,14 @@ pub fn write_field(path: &Path, tx: &[f64], ty: &[f64], field: &Induced) -> Resu
     write_table(path, &cols, is_npy(path))
 }
 
-/// Write particles as CSV with header x,y,gamma,sigma (whatever the extension), readable
-/// back by [`read_particles`] with bit-identical values.
+/// Write particles as CSV with header x,y,gamma,sigma (whatever the extension), and a
+/// column h_dip when they carry an enthalpy dip, readable back by [`read_particles`] with
+/// bit-identical values.
 pub fn write_particles_csv(path: &Path, p: &Particles) -> Result<()> {
+    if p.has_h_dip() {
+        let [x, y, g, s] = particle_columns(p);
+        return write_table(path, &[x, y, g, s, ("h_dip", &p.h_dip)], false);
+    }
     write_table(path, &particle_columns(p), false)
 }
 
@@ -407,6 +425,24 @@ mod tests {
         }
         // No temporary file is left next to the output.
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+        assert!(!fs::read_to_string(&path).unwrap().contains("h_dip"));
+    }
+
+    #[test]
+    fn enthalpy_dip_strengths_round_trip_and_are_checked() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("p.csv");
+        let p = sample_particles();
+        let q: Vec<f64> = (0..p.len()).map(|i| -1e3 * (i as f64 + 0.1) / 3.0).collect();
+        let p = p.with_h_dip(q).unwrap();
+        write_particles_csv(&path, &p).unwrap();
+        assert!(fs::read_to_string(&path).unwrap().starts_with("x,y,gamma,sigma,h_dip\n"));
+        let back = read_particles(&path).unwrap();
+        assert_eq!(bits(&p.h_dip), bits(&back.h_dip));
+        assert_eq!(bits(&p.gamma), bits(&back.gamma));
+        fs::write(&path, "x,y,gamma,sigma,h_dip\n0,0,1,0.1,nan\n").unwrap();
+        let e = read_particles(&path).unwrap_err().to_string();
+        assert!(e.contains("h_dip"), "{e}");
     }
 
     #[test]

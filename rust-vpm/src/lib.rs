@@ -17,6 +17,7 @@
 //! | [`vorticity`] | ω̂ and ∇²û at points (short-range Gaussian sums) | Eqs. 4, 8 |
 //! | [`integrate`] | RK4 convection | Eq. 7 |
 //! | [`diffusion`] | particle strength exchange | Eq. 8 |
+//! | [`dip`] | the core's enthalpy dip carried by the particles, face values | (Eq. 13) |
 //! | [`remesh`] | M4′ remeshing onto the lattice | |
 //! | [`config`] | scene configuration (TOML) | |
 //! | [`io`] | CSV / NumPy / VTK particle and point files | |
@@ -32,6 +33,7 @@ pub mod bench;
 pub mod config;
 pub mod coupling;
 pub mod diffusion;
+pub mod dip;
 pub mod direct;
 pub mod error;
 pub mod evaluate;

@@ -1,6 +1,8 @@
 //! Vortex particles: position x (m), strength Γ (m²/s, counter-clockwise positive) and
-//! core radius σ (m) of the Gaussian blob of Eqs. 4–6. Stored as structure-of-arrays so
-//! the summation kernels stream through contiguous memory.
+//! core radius σ (m) of the Gaussian blob of Eqs. 4–6, and a second strength q (J/kg·m²)
+//! for the enthalpy dip of the core (`crate::dip`; zero unless the particles came from an
+//! analytic vortex of a coupled compressible solver). Stored as structure-of-arrays so the
+//! summation kernels stream through contiguous memory.
 
 use crate::error::{Result, VpmError};
 
@@ -15,6 +17,9 @@ pub struct Particles {
     pub gamma: Vec<f64>,
     /// Gaussian core radius σ (m), Eq. 5.
     pub sigma: Vec<f64>,
+    /// Enthalpy-dip strength q (J/kg·m²): ĥ(x) = Σ q_i ζ_σi(x − x_i), the homentropic
+    /// core's enthalpy dip carried with the vortex (`crate::dip`).
+    pub h_dip: Vec<f64>,
 }
 
 impl Particles {
@@ -30,6 +35,7 @@ impl Particles {
             y: Vec::with_capacity(n),
             gamma: Vec::with_capacity(n),
             sigma: Vec::with_capacity(n),
+            h_dip: Vec::with_capacity(n),
         }
     }
 
@@ -41,17 +47,49 @@ impl Particles {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: n });
             }
         }
-        let p = Particles { x, y, gamma, sigma };
+        let h_dip = vec![0.0; n];
+        let p = Particles { x, y, gamma, sigma, h_dip };
         p.validate()?;
         Ok(p)
     }
 
-    /// Append one particle (not validated; call [`Particles::validate`]).
+    /// The same particles carrying the enthalpy-dip strengths `h_dip` (J/kg·m²).
+    pub fn with_h_dip(mut self, h_dip: Vec<f64>) -> Result<Self> {
+        if h_dip.len() != self.len() {
+            return Err(VpmError::LengthMismatch { what: "h_dip", got: h_dip.len(), expected: self.len() });
+        }
+        self.h_dip = h_dip;
+        self.validate()?;
+        Ok(self)
+    }
+
+    /// Do any particles carry an enthalpy dip?
+    pub fn has_h_dip(&self) -> bool {
+        self.h_dip.iter().any(|&q| q != 0.0)
+    }
+
+    /// Append one particle without an enthalpy dip (not validated; call
+    /// [`Particles::validate`]).
     pub fn push(&mut self, x: f64, y: f64, gamma: f64, sigma: f64) {
+        self.push_with_h_dip(x, y, gamma, sigma, 0.0);
+    }
+
+    /// Append one particle with enthalpy-dip strength `h_dip` (J/kg·m²).
+    pub fn push_with_h_dip(&mut self, x: f64, y: f64, gamma: f64, sigma: f64, h_dip: f64) {
         self.x.push(x);
         self.y.push(y);
         self.gamma.push(gamma);
         self.sigma.push(sigma);
+        self.h_dip.push(h_dip);
+    }
+
+    /// Append all of `other`.
+    pub fn extend(&mut self, other: &Particles) {
+        self.x.extend_from_slice(&other.x);
+        self.y.extend_from_slice(&other.y);
+        self.gamma.extend_from_slice(&other.gamma);
+        self.sigma.extend_from_slice(&other.sigma);
+        self.h_dip.extend_from_slice(&other.h_dip);
     }
 
     /// Number of particles.
@@ -67,8 +105,13 @@ impl Particles {
     /// Check that all values are finite and every core is positive, naming the first
     /// offending particle.
     pub fn validate(&self) -> Result<()> {
+        if self.h_dip.len() != self.len() {
+            return Err(VpmError::LengthMismatch { what: "h_dip", got: self.h_dip.len(), expected: self.len() });
+        }
         for i in 0..self.len() {
-            for (field, value) in [("x", self.x[i]), ("y", self.y[i]), ("gamma", self.gamma[i])] {
+            for (field, value) in
+                [("x", self.x[i]), ("y", self.y[i]), ("gamma", self.gamma[i]), ("h_dip", self.h_dip[i])]
+            {
                 if !value.is_finite() {
                     return Err(VpmError::InvalidParticle { index: i, field, value, reason: "not finite" });
                 }

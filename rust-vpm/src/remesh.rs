@@ -63,7 +63,8 @@ impl Lattice {
         }
         p.validate()?;
         let (x0, y0) = self.origin;
-        let mut nodes: BTreeMap<(i64, i64), f64> = BTreeMap::new();
+        // (Γ, q) per node: the enthalpy-dip strength q is spread with the same weights.
+        let mut nodes: BTreeMap<(i64, i64), (f64, f64)> = BTreeMap::new();
         for k in 0..p.len() {
             let (sx, sy) = ((p.x[k] - x0) / self.h, (p.y[k] - y0) / self.h);
             let (i0, j0) = (sx.floor() as i64, sy.floor() as i64);
@@ -73,17 +74,21 @@ impl Lattice {
                 for (b, wyb) in wy.iter().enumerate() {
                     let w = wxa * wyb;
                     if w != 0.0 {
-                        *nodes.entry((i0 - 1 + a as i64, j0 - 1 + b as i64)).or_insert(0.0) += w * p.gamma[k];
+                        let node = nodes.entry((i0 - 1 + a as i64, j0 - 1 + b as i64)).or_insert((0.0, 0.0));
+                        node.0 += w * p.gamma[k];
+                        node.1 += w * p.h_dip[k];
                     }
                 }
             }
         }
-        let g_max = nodes.values().fold(0.0f64, |m, g| m.max(g.abs()));
+        let g_max = nodes.values().fold(0.0f64, |m, n| m.max(n.0.abs()));
         let cut = self.drop_below * g_max;
         let mut out = Particles::with_capacity(nodes.len());
-        for ((i, j), g) in nodes {
+        for ((i, j), (g, q)) in nodes {
+            // Kept by Γ alone, so remeshing is the same with and without a dip; the
+            // seeded dip ends where the circulation does (`dip`), so little goes with them.
             if g.abs() > cut {
-                out.push(x0 + i as f64 * self.h, y0 + j as f64 * self.h, g, self.sigma);
+                out.push_with_h_dip(x0 + i as f64 * self.h, y0 + j as f64 * self.h, g, self.sigma, q);
             }
         }
         Ok(out)
@@ -167,6 +172,21 @@ mod tests {
         let again = lattice().remesh(&on).unwrap();
         assert_eq!(again.len(), 2, "{again:?}");
         assert!((again.gamma[0] + 2.0).abs() < 1e-14 && (again.gamma[1] - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn remeshing_spreads_the_enthalpy_dip_with_the_same_weights() {
+        let p = Particles::from_columns(vec![0.013, 0.27], vec![0.04, -0.18], vec![0.3, 0.2], vec![0.1; 2])
+            .unwrap()
+            .with_h_dip(vec![-40.0, -7.0])
+            .unwrap();
+        let q = lattice().remesh(&p).unwrap();
+        let sum: f64 = q.h_dip.iter().sum();
+        assert!((sum + 47.0).abs() < 1e-12, "{sum}");
+        // Its first moments too (M4' reproduces linear functions).
+        let mx = |p: &Particles| p.x.iter().zip(&p.h_dip).map(|(x, q)| x * q).sum::<f64>();
+        let my = |p: &Particles| p.y.iter().zip(&p.h_dip).map(|(y, q)| y * q).sum::<f64>();
+        assert!((mx(&q) - mx(&p)).abs() < 1e-12 && (my(&q) - my(&p)).abs() < 1e-12);
     }
 
     /// The Lamb–Oseen core of the convected-vortex scene, turned 40 rad by its own rotation

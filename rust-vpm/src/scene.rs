@@ -19,6 +19,7 @@
 
 use crate::config::{SceneConfig, VortexConfig, VortexKind};
 use crate::diffusion::Diffusion;
+use crate::dip;
 use crate::error::{Result, VpmError};
 use crate::integrate::{ExternalVelocity, FreeStream, NoExternal, Stepper};
 use crate::remesh::{Lattice, Schedule};
@@ -120,6 +121,7 @@ pub enum Core {
     /// convolved with a Gaussian). Coupled solvers need this: any difference between the
     /// particle field and the vortex is left to the mesh, which smears it. Other models are
     /// seeded as with `Blurred` (their blur is O(σ²/r_c²); Eq. 32 would remove it).
+    /// The particles also carry the core's enthalpy dip ([`crate::dip`]).
     Exact,
 }
 
@@ -161,6 +163,8 @@ pub fn seed_vortices(vortices: &[VortexConfig], h: f64, sigma: f64, spread2: f64
         let r = seeding_radius(v, spread2);
         let m = (r / h).floor() as i64;
         let r2_max = r * r;
+        let first = particles.len();
+        let (mut offset_x, mut offset_y) = (Vec::new(), Vec::new());
         for i in -m..=m {
             for j in -m..=m {
                 let (dx, dy) = (i as f64 * h, j as f64 * h);
@@ -169,8 +173,16 @@ pub fn seed_vortices(vortices: &[VortexConfig], h: f64, sigma: f64, spread2: f64
                     // Eq. 31: Γ_i = ω(x_i) h².
                     particles.push(v.x + dx, v.y + dy, vortex_vorticity(&seeded, r2) * h * h, sigma);
                     labels.push(k);
+                    offset_x.push(dx);
+                    offset_y.push(dy);
                 }
             }
+        }
+        if core == Core::Exact {
+            // Coupled solvers: the particles carry the core's enthalpy dip too (`dip`),
+            // of the vortex itself, not of the narrower seeded core.
+            let q = dip::seed_strengths(v, &offset_x, &offset_y, h, sigma, r)?;
+            particles.h_dip[first..].copy_from_slice(&q);
         }
     }
     particles.validate()?;

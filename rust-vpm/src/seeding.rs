@@ -433,6 +433,8 @@ impl Seeder {
             out.x.extend_from_slice(&self.x[run.clone()]);
             out.y.extend_from_slice(&self.y[run]);
             out.sigma.extend(std::iter::repeat_n(self.sigma, gamma.len()));
+            // Seeded particles carry no enthalpy dip: the mesh keeps all of it there
+            out.h_dip.extend(std::iter::repeat_n(0.0, gamma.len()));
             out.gamma.extend(gamma);
         }
         self.seeded_last = out.x.len();

@@ -1,0 +1,192 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::vpmDip
+
+Description
+    Face interpolation of rho, h or e that takes the vortex core's thermodynamic dip
+    from the particles (rust_vpm::dip; docs/coupling.md, "The core's thermodynamic
+    dip"), for vpmRhoPimpleFoam:
+
+        interpolate(rho) vpmDip rho cubic;
+        div(phi,h)       Gauss vpmDip h QUICK;
+
+    The face value is scheme(phi - phi^) + phi^_f: the named scheme interpolates only
+    the rest of the field, and the dip's own face value phi^_f comes from the particles.
+    phi^_f is the one whose flux difference is the derivative of the dip at the cell
+    centres, so the mesh transports the dip, a cell or two wide, at the stream's speed
+    instead of the lagging phase speed of a discrete derivative.
+
+    - h: h^ of the homentropic core, carried by the particles.
+    - rho: rho^ = rho h^/c^2 (isentropic: d rho = dp/c^2, dh = dp/rho), c^2 = gamma/psi.
+    - e: e^ = p h^/(rho c^2) (de = p d rho/rho^2).
+    rho/c^2 and p/(rho c^2) are taken from the mesh (cell values, linear at faces), a
+    second-order approximation of a dip a few per cent deep: whatever the dip misses
+    stays in the rest, which the named scheme interpolates, and the field itself stays
+    on the mesh, so the scheme is conservative whatever the particles carry.
+    Boundary faces take the named scheme's value. Without particles carrying a dip (no
+    coupling, seeded particles only) it is the named scheme, value for value.
+
+SourceFiles
+    vpmDip.C
+
+\*---------------------------------------------------------------------------*/
+
+#include "splitVelocity.H"
+#include "surfaceInterpolationScheme.H"
+#include "fluidThermo.H"
+#include "addToRunTimeSelectionTable.H"
+
+namespace Foam
+{
+
+class vpmDip
+:
+    public surfaceInterpolationScheme<scalar>
+{
+    //- rho, h or e
+    word field_;
+
+    //- The scheme that interpolates the rest
+    tmp<surfaceInterpolationScheme<scalar>> rest_;
+
+    void readField(Istream& is)
+    {
+        field_ = word(is);
+        if (field_ != "rho" && field_ != "h" && field_ != "e")
+        {
+            FatalIOErrorInFunction(is)
+                << "vpmDip: unknown field '" << field_ << "'; expected rho, h or e"
+                << " followed by the scheme for the rest (e.g. vpmDip h QUICK)"
+                << exit(FatalIOError);
+        }
+    }
+
+    //- The coupling, if its particles carry a dip
+    static const splitVelocity* source()
+    {
+        const splitVelocity* vpm = splitVelocity::current();
+        return vpm && vpm->hasEnthalpyDip() ? vpm : nullptr;
+    }
+
+    //- The factor f with phi^ = f h^: 1, rho/c^2 or p/(rho c^2), at the cells
+    tmp<volScalarField> factor(const volScalarField& vf) const
+    {
+        if (field_ == "h")
+        {
+            return tmp<volScalarField>
+            (
+                new volScalarField
+                (
+                    IOobject("vpmDipFactor", mesh().time().timeName(), mesh()),
+                    mesh(),
+                    dimensionedScalar("one", dimless, 1.0)
+                )
+            );
+        }
+        const fluidThermo& thermo =
+            mesh().lookupObject<fluidThermo>(basicThermo::dictName);
+        // psi/gamma = 1/c^2
+        const volScalarField invC2(thermo.psi()/thermo.gamma());
+        if (field_ == "rho")
+        {
+            return tmp<volScalarField>(new volScalarField("vpmDipFactor", vf*invC2));
+        }
+        return tmp<volScalarField>
+        (
+            new volScalarField("vpmDipFactor", thermo.p()*invC2/thermo.rho())
+        );
+    }
+
+public:
+
+    TypeName("vpmDip");
+
+    vpmDip(const fvMesh& mesh, Istream& is)
+    :
+        surfaceInterpolationScheme<scalar>(mesh)
+    {
+        readField(is);
+        rest_ = surfaceInterpolationScheme<scalar>::New(mesh, is);
+    }
+
+    vpmDip(const fvMesh& mesh, const surfaceScalarField& faceFlux, Istream& is)
+    :
+        surfaceInterpolationScheme<scalar>(mesh)
+    {
+        readField(is);
+        rest_ = surfaceInterpolationScheme<scalar>::New(mesh, faceFlux, is);
+    }
+
+    vpmDip(const vpmDip&) = delete;
+    void operator=(const vpmDip&) = delete;
+
+    //- The rest's weights
+    tmp<surfaceScalarField> weights(const volScalarField& vf) const
+    {
+        const splitVelocity* vpm = source();
+        if (!vpm)
+        {
+            return rest_().weights(vf);
+        }
+        return rest_().weights(volScalarField("rest", vf - factor(vf)*vpm->cellEnthalpyDip()));
+    }
+
+    bool corrected() const
+    {
+        return source() || rest_().corrected();
+    }
+
+    //- scheme(rest) + dip_f - weights(dip), so that the interpolation with the
+    //  weights plus this correction is scheme(rest) + dip_f
+    tmp<surfaceScalarField> correction(const volScalarField& vf) const
+    {
+        const splitVelocity* vpm = source();
+        if (!vpm)
+        {
+            return rest_().correction(vf);
+        }
+        const tmp<volScalarField> f(factor(vf));
+        const volScalarField dip("dip", f()*vpm->cellEnthalpyDip());
+        const volScalarField rest("rest", vf - dip);
+        const tmp<surfaceScalarField> w(rest_().weights(rest));
+        tmp<surfaceScalarField> tcorr
+        (
+            new surfaceScalarField
+            (
+                "vpmDipCorrection",
+                -surfaceInterpolationScheme<scalar>::interpolate(dip, w)
+            )
+        );
+        surfaceScalarField& corr = tcorr.ref();
+        const scalarField& hFace = vpm->faceEnthalpyDip();
+        const scalarField fFace
+        (
+            surfaceInterpolationScheme<scalar>::interpolate
+            (
+                f(), mesh().weights()
+            )().primitiveField()
+        );
+        corr.primitiveFieldRef() += fFace*hFace;
+        // Boundary faces: the rest's value plus the dip there, i.e. the field's own
+        forAll(corr.boundaryField(), patchi)
+        {
+            if (!corr.boundaryField()[patchi].coupled())
+            {
+                corr.boundaryFieldRef()[patchi] = Zero;
+            }
+        }
+        if (rest_().corrected())
+        {
+            corr += rest_().correction(rest);
+        }
+        return tcorr;
+    }
+};
+
+defineTypeNameAndDebug(vpmDip, 0);
+surfaceInterpolationScheme<scalar>::addMeshConstructorToTable<vpmDip>
+    addvpmDipMeshConstructorToTable_;
+surfaceInterpolationScheme<scalar>::addMeshFluxConstructorToTable<vpmDip>
+    addvpmDipMeshFluxConstructorToTable_;
+
+} // End namespace Foam
