@@ -120,6 +120,49 @@ class CompressibleVortexShort(unittest.TestCase):
                                      3 * float(bal["stock-h0.1"][what]), what)
 
 
+class ParticleDip(unittest.TestCase):
+    def test_the_particles_dip_keeps_the_core_in_step(self):
+        """The case interpolates rho and h with vpmDip: the core's dip from the particles,
+        the scheme named after it for the rest (docs/coupling.md, "The core's thermodynamic
+        dip"). Without it (the same schemes, the dip left to the mesh) the density and
+        enthalpy dips lag the particles and the vortex falls behind. 10 r_c on h = r_c, the
+        coupled solver with and without vpmDip: with it the L2 error must be under half,
+        and the particles' Gamma-weighted centroid within 0.5 mm of the exact centre."""
+        def run(tmp, dip):
+            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
+                             os.path.join(tmp, "convected-vortex"))
+            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            schemes = os.path.join(case, "system", "fvSchemes")
+            with open(schemes) as f:
+                text = f.read()
+            self.assertEqual((text.count("vpmDip rho "), text.count("vpmDip h ")), (1, 1))
+            if not dip:
+                with open(schemes, "w") as f:
+                    f.write(text.replace("vpmDip rho ", "").replace("vpmDip h ", ""))
+            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--distance", "1.0",
+                       log="Allrun", timeout=600)
+            res = rows(case, "results.csv")
+            tend = max(float(r["t"]) for r in res)
+            last = [r for r in res if float(r["t"]) == tend][0]
+            run_dir = os.path.join(case, "runs", "vpm-h0.1")
+            name = max((d for d in os.listdir(run_dir) if d.replace(".", "").isdigit()), key=float)
+            with open(os.path.join(run_dir, name, "uniform", "vpmParticles.csv")) as f:
+                P = [(float(r["x"]), float(r["gamma"]), float(r.get("h_dip") or 0.0))
+                     for r in csv.DictReader(f)]
+            g = sum(p[1] for p in P)
+            lag = sum(p[0] * p[1] for p in P) / g - 173.7 * float(name)
+            return float(last["l2_error"]), lag, any(p[2] != 0.0 for p in P)
+
+        with ofcase.workdir("compressible-vortex-dip") as tmp:
+            l2_dip, lag_dip, carried = run(os.path.join(tmp, "with"), True)
+            l2_mesh, lag_mesh, _ = run(os.path.join(tmp, "without"), False)
+        print(f"\n  10 r_c, h = r_c: L2 {l2_dip:.4f} with vpmDip, {l2_mesh:.4f} without; "
+              f"particles {1000 * lag_dip:+.2f} mm and {1000 * lag_mesh:+.2f} mm from the exact centre")
+        self.assertTrue(carried, "the written particles carry no h_dip")
+        self.assertLess(l2_dip, 0.5 * l2_mesh)
+        self.assertLess(abs(lag_dip), 5e-4)
+
+
 class Restart(unittest.TestCase):
     def restart_drift(self, case, variant, solver):
         """Run 30 steps straight through, writing at step 15 with 17 digits (values and
