@@ -127,8 +127,10 @@ class ParticleDip(unittest.TestCase):
         dip"). Without it (the same schemes, the dip left to the mesh) the density and
         enthalpy dips lag the particles and the vortex falls behind. 10 r_c on h = r_c, the
         coupled solver with and without vpmDip: with it the L2 error must be under half,
-        and the particles' Gamma-weighted centroid within 0.5 mm of the exact centre."""
-        def run(tmp, dip):
+        and the particles' Gamma-weighted centroid within 0.5 mm of the exact centre. The
+        same in the e form (vpmDip e: e^ = p h^/(rho c^2)): under 0.6 of the L2 without
+        (measured 0.009 against 0.021), and a smaller lag."""
+        def run(tmp, dip, energy="h"):
             ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
                              os.path.join(tmp, "convected-vortex"))
             case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
@@ -136,9 +138,25 @@ class ParticleDip(unittest.TestCase):
             with open(schemes) as f:
                 text = f.read()
             self.assertEqual((text.count("vpmDip rho "), text.count("vpmDip h ")), (1, 1))
+            if energy == "e":
+                # The e form: e^ = p h^/(rho c^2), and the pressure work div(phiv,p)
+                text = text.replace("    div(phi,h)      Gauss vpmDip h limitedLinear 1;",
+                                    "    div(phi,e)      Gauss vpmDip e limitedLinear 1;\n"
+                                    "    div(phiv,p)     Gauss linear;")
+                self.assertIn("vpmDip e ", text)
+                for name, old, new in (("constant/thermophysicalProperties", "sensibleEnthalpy",
+                                        "sensibleInternalEnergy"),
+                                       ("system/fvSolution", '"(U|Utilde|h).*"', '"(U|Utilde|e).*"')):
+                    path = os.path.join(case, name)
+                    with open(path) as f:
+                        t = f.read()
+                    self.assertIn(old, t)
+                    with open(path, "w") as f:
+                        f.write(t.replace(old, new))
             if not dip:
-                with open(schemes, "w") as f:
-                    f.write(text.replace("vpmDip rho ", "").replace("vpmDip h ", ""))
+                text = text.replace("vpmDip rho ", "").replace("vpmDip h ", "").replace("vpmDip e ", "")
+            with open(schemes, "w") as f:
+                f.write(text)
             ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--distance", "1.0",
                        log="Allrun", timeout=600)
             res = rows(case, "results.csv")
@@ -156,11 +174,17 @@ class ParticleDip(unittest.TestCase):
         with ofcase.workdir("compressible-vortex-dip") as tmp:
             l2_dip, lag_dip, carried = run(os.path.join(tmp, "with"), True)
             l2_mesh, lag_mesh, _ = run(os.path.join(tmp, "without"), False)
+            l2_e_dip, lag_e_dip, _ = run(os.path.join(tmp, "e-with"), True, "e")
+            l2_e_mesh, lag_e_mesh, _ = run(os.path.join(tmp, "e-without"), False, "e")
         print(f"\n  10 r_c, h = r_c: L2 {l2_dip:.4f} with vpmDip, {l2_mesh:.4f} without; "
-              f"particles {1000 * lag_dip:+.2f} mm and {1000 * lag_mesh:+.2f} mm from the exact centre")
+              f"particles {1000 * lag_dip:+.2f} mm and {1000 * lag_mesh:+.2f} mm from the exact centre"
+              f"\n  the e form: L2 {l2_e_dip:.4f} and {l2_e_mesh:.4f}; particles "
+              f"{1000 * lag_e_dip:+.2f} mm and {1000 * lag_e_mesh:+.2f} mm")
         self.assertTrue(carried, "the written particles carry no h_dip")
         self.assertLess(l2_dip, 0.5 * l2_mesh)
         self.assertLess(abs(lag_dip), 5e-4)
+        self.assertLess(l2_e_dip, 0.6 * l2_e_mesh)
+        self.assertLess(abs(lag_e_dip), abs(lag_e_mesh))
 
 
 class Restart(unittest.TestCase):
