@@ -187,6 +187,29 @@ class ParticleDip(unittest.TestCase):
         self.assertLess(abs(lag_e_dip), abs(lag_e_mesh))
 
 
+    def test_an_unknown_dip_field_stops_the_run_naming_it(self):
+        """vpmDip takes rho, h or e: another word stops the solver at the scheme's
+        construction, naming the word and the file, before any time is written."""
+        with ofcase.workdir("compressible-vortex-dip-bad") as tmp:
+            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
+                             os.path.join(tmp, "convected-vortex"))
+            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            schemes = os.path.join(case, "system", "fvSchemes")
+            with open(schemes) as f:
+                text = f.read()
+            with open(schemes, "w") as f:
+                f.write(text.replace("vpmDip h ", "vpmDip T "))
+            with self.assertRaises(ofcase.CommandFailed):
+                ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--distance", "0.1",
+                           "--no-analyse", log="Allrun", timeout=300)
+            run_dir = os.path.join(case, "runs", "vpm-h0.1")
+            with open(os.path.join(run_dir, "log.vpmRhoPimpleFoam")) as f:
+                log = f.read()
+            self.assertIn("vpmDip: unknown field 'T'", log)
+            self.assertRegex(log, r"fvSchemes")
+            self.assertEqual(ofcase.time_dirs(run_dir, include_zero=False), [])
+
+
 class Restart(unittest.TestCase):
     def restart_drift(self, case, variant, solver):
         """Run 30 steps straight through, writing at step 15 with 17 digits (values and
