@@ -27,6 +27,7 @@ import importlib.machinery
 import importlib.util
 import math
 import os
+import re
 import shutil
 import sys
 import unittest
@@ -108,6 +109,26 @@ class BviShort(unittest.TestCase):
         stock = min(c for _, c in lift(self.case, "stock-test"))
         self.assertLessEqual(self.check_response(curve, "vpm-test"), stock,
                              "the coupled response is weaker than stock's")
+
+    def test_the_dip_takes_the_particles_face_values_on_the_uniform_band_only(self):
+        """vpmDip uses the particles' face sums only where the face sits in a uniform
+        orthogonal lattice (the band of square cells along the vortex path) and the named
+        scheme elsewhere (the stretched cells at the airfoil and in the far field); the
+        stock run's schemes carry no vpmDip."""
+        with open(os.path.join(self.case, "runs", "vpm-test", "log.vpmRhoPimpleFoam")) as f:
+            text = f.read()
+        for field, rest in (("rho", "cubic"), ("e", "linearUpwind")):
+            m = re.search(r"vpmDip " + field + r": the particles' face values on (\d+) of (\d+) "
+                          r"internal faces \(a uniform orthogonal lattice\), (\w+) on the rest", text)
+            self.assertIsNotNone(m, f"vpmDip {field}: no report of its faces in the log")
+            n, total = int(m.group(1)), int(m.group(2))
+            print(f"\n  vpmDip {field}: the particles' face values on {n} of {total} faces")
+            self.assertEqual(m.group(3), rest)
+            self.assertGreater(n, 0.1 * total, "the band of square cells is uniform")
+            self.assertLess(n, total, "the airfoil's stretched cells are not")
+        with open(os.path.join(self.case, "runs", "stock-test", "system", "fvSchemes")) as f:
+            self.assertNotIn("vpmDip", "\n".join(l for l in f.read().splitlines()
+                                                   if not l.strip().startswith("//")))
 
     def test_lift_csv_rows_are_at_their_x_v(self):
         """Each lift.csv row's X_v label is the vortex position of its own times:

@@ -17,6 +17,7 @@ A restart from a written time reproduces the straight run to round-off.
 
 import csv
 import os
+import re
 import sys
 import unittest
 
@@ -167,6 +168,15 @@ class ParticleDip(unittest.TestCase):
             with open(os.path.join(run_dir, name, "uniform", "vpmParticles.csv")) as f:
                 P = [(float(r["x"]), float(r["gamma"]), float(r.get("h_dip") or 0.0))
                      for r in csv.DictReader(f)]
+            if dip:
+                # a uniform mesh: the particles' face values on every internal face
+                with open(os.path.join(run_dir, "log.vpmRhoPimpleFoam")) as f:
+                    log = f.read()
+                for field in ("rho", energy):
+                    m = re.search(r"vpmDip " + field + r": the particles' face values on "
+                                  r"(\d+) of (\d+) internal faces", log)
+                    self.assertIsNotNone(m, f"vpmDip {field}: no report of its faces")
+                    self.assertEqual(m.group(1), m.group(2), f"vpmDip {field} on a uniform mesh")
             g = sum(p[1] for p in P)
             lag = sum(p[0] * p[1] for p in P) / g - 173.7 * float(name)
             return float(last["l2_error"]), lag, any(p[2] != 0.0 for p in P)

@@ -23,8 +23,14 @@ Description
     second-order approximation of a dip a few per cent deep: whatever the dip misses
     stays in the rest, which the named scheme interpolates, and the field itself stays
     on the mesh, so the scheme is conservative whatever the particles carry.
-    Boundary faces take the named scheme's value. Without particles carrying a dip (no
-    coupling, seeded particles only) it is the named scheme, value for value.
+    The particles' face value is exact where the face sits in a uniform orthogonal
+    lattice along its normal (the sums of rust_vpm::dip::face_enthalpy_dip assume one):
+    the face orthogonal, midway between the cell centres, and both cells as wide along
+    the normal as the centres are apart. On every other internal face (stretched or
+    skewed cells, as near an airfoil) the dip takes the named scheme too, so there the
+    face value is the named scheme's on the rest plus on the dip. Boundary faces take
+    the named scheme's value. Without particles carrying a dip (no coupling, seeded
+    particles only) it is the named scheme, value for value.
 
 SourceFiles
     vpmDip.C
@@ -97,6 +103,34 @@ class vpmDip
         );
     }
 
+    //- Internal faces in a uniform orthogonal lattice along their normal, within tol:
+    //  where the particles' face sums hold
+    boolList uniformFaces() const
+    {
+        static const scalar tol = 0.01;
+        const fvMesh& m = mesh();
+        const vectorField& C = m.C().primitiveField();
+        const scalarField& V = m.V();
+        const labelUList& own = m.owner();
+        const labelUList& nei = m.neighbour();
+        boolList uniform(m.nInternalFaces(), false);
+        forAll(own, facei)
+        {
+            const vector n = m.Sf()[facei]/m.magSf()[facei];
+            const vector d = C[nei[facei]] - C[own[facei]];
+            const scalar h = mag(d & n);
+            const scalar hP = V[own[facei]]/m.magSf()[facei];
+            const scalar hN = V[nei[facei]]/m.magSf()[facei];
+            uniform[facei] =
+                mag(d) - h < tol*h
+             && mag(((m.Cf()[facei] - C[own[facei]]) & n) - 0.5*h) < tol*h
+             && mag(hP - h) < tol*h
+             && mag(hN - h) < tol*h;
+        }
+        return uniform;
+    }
+
+
 public:
 
     TypeName("vpmDip");
@@ -166,7 +200,41 @@ public:
                 f(), mesh().weights()
             )().primitiveField()
         );
-        corr.primitiveFieldRef() += fFace*hFace;
+        // Off the uniform lattice the dip's face value is the named scheme's
+        const boolList uniform(uniformFaces());
+        tmp<surfaceScalarField> dipCorr;
+        if (rest_().corrected())
+        {
+            dipCorr = rest_().correction(dip);
+        }
+        // Said once per field: how much of the mesh takes the particles' face values
+        static wordHashSet reported;
+        if (!reported.found(field_))
+        {
+            reported.insert(field_);
+            label nUniform = 0;
+            forAll(uniform, facei)
+            {
+                nUniform += uniform[facei];
+            }
+            Info<< "vpmDip " << field_ << ": the particles' face values on "
+                << returnReduce(nUniform, sumOp<label>()) << " of "
+                << returnReduce(uniform.size(), sumOp<label>())
+                << " internal faces (a uniform orthogonal lattice), "
+                << rest_().type() << " on the rest" << endl;
+        }
+        scalarField& c = corr.primitiveFieldRef();
+        forAll(c, facei)
+        {
+            if (uniform[facei])
+            {
+                c[facei] += fFace[facei]*hFace[facei];
+            }
+            else
+            {
+                c[facei] = dipCorr.valid() ? dipCorr()[facei] : 0;
+            }
+        }
         // Boundary faces: the rest's value plus the dip there, i.e. the field's own
         forAll(corr.boundaryField(), patchi)
         {

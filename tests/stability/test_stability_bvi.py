@@ -2,7 +2,10 @@
 NACA 0012 head-on (miss distance 0: the particles reach the wall), on cases/bvi-naca0012's
 very coarse test mesh at M 0.8 (shocks), coupled, X_v from -2 to 0.8. Like every stability
 case it must end stable (health checks passed, invariants reported) or stop with a named
-cause: the field or energy, the cell and where, and the last good time written. The
+cause: the field or energy, the cell and where, and the last good time written. With the
+particles' dip in the case's schemes (vpmDip rho, vpmDip e) it must end stable: with the
+dip's face sums used off the uniform lattice too (on the airfoil's stretched cells) it
+stopped at step 219 of 224, e negative near the trailing edge. The
 transonic BVI at the paper's miss distance is tests/test_bvi_naca0012.py. The outcome joins
 report/stability/bvi-section.md.
 """
@@ -55,11 +58,16 @@ class HeadOnBvi(unittest.TestCase):
                 outcome = (f"stopped after {len(inv)} steps (removed at the wall "
                            f"{removed[-1] if removed else 0}): {cause[:400]}")
             print("\n  head-on BVI: " + outcome)
+            with open(os.path.join(case, "system", "fvSchemes")) as f:
+                schemes = f.read()
+            self.assertIn("vpmDip rho", schemes)
+            self.assertIn("vpmDip e", schemes)
             out = os.path.join(REPO, "report", "stability")
             os.makedirs(out, exist_ok=True)
             with open(os.path.join(out, "bvi-section.md"), "w") as f:
                 f.write("Head-on BVI (miss distance 0, M 0.8, the BVI test mesh, "
                         "`tests/stability/test_stability_bvi.py`): " + outcome.replace("|", "/") + "\n")
+            self.assertLess(i, 0, "the head-on run with the particles' dip stopped: " + outcome)
 
 
 if __name__ == "__main__":
