@@ -946,38 +946,86 @@ const Foam::volScalarField& Foam::splitVelocity::cellEnthalpyDip() const
 }
 
 
+const Foam::boolList& Foam::splitVelocity::dipLatticeFaces() const
+{
+    if (!dipLatticePtr_.valid())
+    {
+        static const scalar tol = 0.01;
+        const vectorField& C = mesh_.C().primitiveField();
+        const scalarField& V = mesh_.V();
+        const labelUList& own = mesh_.owner();
+        const labelUList& nei = mesh_.neighbour();
+        dipLatticePtr_.reset(new boolList(mesh_.nInternalFaces(), false));
+        boolList& lattice = dipLatticePtr_.ref();
+        forAll(own, facei)
+        {
+            const scalar magSf = mesh_.magSf()[facei];
+            const vector n = mesh_.Sf()[facei]/magSf;
+            const vector d = C[nei[facei]] - C[own[facei]];
+            const scalar h = mag(d & n);
+            lattice[facei] =
+                mag(d) - h < tol*h
+             && mag(((mesh_.Cf()[facei] - C[own[facei]]) & n) - 0.5*h) < tol*h
+             && mag(V[own[facei]]/magSf - h) < tol*h
+             && mag(V[nei[facei]]/magSf - h) < tol*h;
+        }
+    }
+    return dipLatticePtr_();
+}
+
+
 const Foam::scalarField& Foam::splitVelocity::faceEnthalpyDip() const
 {
     if (!faceDipPtr_.valid())
     {
-        const label n = mesh_.nInternalFaces();
-        faceDipPtr_.reset(new scalarField(n, Zero));
-        if (hasEnthalpyDip() && n > 0)
+        faceDipPtr_.reset(new scalarField(mesh_.nInternalFaces(), Zero));
+        if (hasEnthalpyDip())
         {
+            // The sums only where they hold: the lattice faces
+            const boolList& lattice = dipLatticeFaces();
             const vectorField& C = mesh_.C().primitiveField();
             const labelUList& own = mesh_.owner();
             const labelUList& nei = mesh_.neighbour();
-            std::vector<double> x(n), y(n), nx(n), ny(n), h(n);
-            forAll(own, facei)
+            labelList faces(lattice.size());
+            label n = 0;
+            forAll(lattice, facei)
             {
+                if (lattice[facei])
+                {
+                    faces[n++] = facei;
+                }
+            }
+            faces.setSize(n);
+            std::vector<double> x(n), y(n), nx(n), ny(n), h(n), values(n);
+            forAll(faces, i)
+            {
+                const label facei = faces[i];
                 const vector nf = mesh_.Sf()[facei]/mesh_.magSf()[facei];
                 const point& cf = mesh_.Cf()[facei];
-                x[facei] = cf.x();
-                y[facei] = cf.y();
-                nx[facei] = nf.x();
-                ny[facei] = nf.y();
+                x[i] = cf.x();
+                y[i] = cf.y();
+                nx[i] = nf.x();
+                ny[i] = nf.y();
                 // The cells' spacing along the normal: the step of the face value's sums
-                h[facei] = mag((C[nei[facei]] - C[own[facei]]) & nf);
+                h[i] = mag((C[nei[facei]] - C[own[facei]]) & nf);
             }
-            check
-            (
-                vpm_face_enthalpy_dip
+            if (n > 0)
+            {
+                check
                 (
-                    vpm_, n, x.data(), y.data(), nx.data(), ny.data(), h.data(),
-                    faceDipPtr_.ref().begin()
-                ),
-                "enthalpy dip at the faces"
-            );
+                    vpm_face_enthalpy_dip
+                    (
+                        vpm_, n, x.data(), y.data(), nx.data(), ny.data(), h.data(),
+                        values.data()
+                    ),
+                    "enthalpy dip at the faces"
+                );
+            }
+            scalarField& dip = faceDipPtr_.ref();
+            forAll(faces, i)
+            {
+                dip[faces[i]] = values[i];
+            }
         }
     }
     return faceDipPtr_();

@@ -159,6 +159,10 @@ class splitVelocity
         mutable autoPtr<volScalarField> cellDipPtr_;
         mutable autoPtr<scalarField> faceDipPtr_;
 
+        //- The internal faces where the face values' sums hold (dipLatticeFaces);
+        //  the mesh is static, so once per run
+        mutable autoPtr<boolList> dipLatticePtr_;
+
         //- The active object, for the vpmDip interpolation scheme (one per run)
         static const splitVelocity* current_;
 
@@ -394,6 +398,12 @@ public:
         //  thermodynamic dip"). Evaluated once per particle move.
         const volScalarField& cellEnthalpyDip() const;
         const scalarField& faceEnthalpyDip() const;
+
+        //- The internal faces in a uniform orthogonal lattice along their normal, to
+        //  1%: the face orthogonal, midway between the cell centres, and both cells as
+        //  wide along the normal as the centres are apart. Only there do the face
+        //  values' sums hold; faceEnthalpyDip is zero on the other faces.
+        const boolList& dipLatticeFaces() const;
 
         //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write times
         void write();

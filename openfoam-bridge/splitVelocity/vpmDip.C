@@ -103,34 +103,6 @@ class vpmDip
         );
     }
 
-    //- Internal faces in a uniform orthogonal lattice along their normal, within tol:
-    //  where the particles' face sums hold
-    boolList uniformFaces() const
-    {
-        static const scalar tol = 0.01;
-        const fvMesh& m = mesh();
-        const vectorField& C = m.C().primitiveField();
-        const scalarField& V = m.V();
-        const labelUList& own = m.owner();
-        const labelUList& nei = m.neighbour();
-        boolList uniform(m.nInternalFaces(), false);
-        forAll(own, facei)
-        {
-            const vector n = m.Sf()[facei]/m.magSf()[facei];
-            const vector d = C[nei[facei]] - C[own[facei]];
-            const scalar h = mag(d & n);
-            const scalar hP = V[own[facei]]/m.magSf()[facei];
-            const scalar hN = V[nei[facei]]/m.magSf()[facei];
-            uniform[facei] =
-                mag(d) - h < tol*h
-             && mag(((m.Cf()[facei] - C[own[facei]]) & n) - 0.5*h) < tol*h
-             && mag(hP - h) < tol*h
-             && mag(hN - h) < tol*h;
-        }
-        return uniform;
-    }
-
-
 public:
 
     TypeName("vpmDip");
@@ -201,7 +173,7 @@ public:
             )().primitiveField()
         );
         // Off the uniform lattice the dip's face value is the named scheme's
-        const boolList uniform(uniformFaces());
+        const boolList& uniform = vpm->dipLatticeFaces();
         tmp<surfaceScalarField> dipCorr;
         if (rest_().corrected())
         {
