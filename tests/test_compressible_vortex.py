@@ -33,14 +33,22 @@ def rows(case, name):
         return list(csv.DictReader(f))
 
 
+def copy_case(tmp):
+    """Copy the case and its sibling, whose setupFields, analyse and foamfields it
+    borrows, into tmp; return the case and the text of its system/fvSchemes."""
+    ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
+                     os.path.join(tmp, "convected-vortex"))
+    case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+    with open(os.path.join(case, "system", "fvSchemes")) as f:
+        return case, f.read()
+
+
 def copy_and_run_short(tmp, edit=None):
     """Copy the case (and its sibling, whose setupFields, analyse and foamfields it
     borrows) into tmp, apply edit(case), run stock and coupled on h = r_c for 5 r_c with
     every step written; return the case and, at the last time, the coupled and stock rows
     of results.csv and the balances by variant."""
-    ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                     os.path.join(tmp, "convected-vortex"))
-    case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+    case, _ = copy_case(tmp)
     if edit:
         edit(case)
     ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--only", "vpm-h0.1",
@@ -132,12 +140,8 @@ class ParticleDip(unittest.TestCase):
         same in the e form (vpmDip e: e^ = p h^/(rho c^2)): under 0.6 of the L2 without
         (measured 0.009 against 0.021), and a smaller lag."""
         def run(tmp, dip, energy="h"):
-            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                             os.path.join(tmp, "convected-vortex"))
-            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            case, text = copy_case(tmp)
             schemes = os.path.join(case, "system", "fvSchemes")
-            with open(schemes) as f:
-                text = f.read()
             self.assertEqual((text.count("vpmDip rho "), text.count("vpmDip h ")), (1, 1))
             if energy == "e":
                 # The e form: e^ = p h^/(rho c^2), and the pressure work div(phiv,p)
@@ -201,12 +205,8 @@ class ParticleDip(unittest.TestCase):
         """vpmDip takes rho, h or e: another word stops the solver at the scheme's
         construction, naming the word and the file, before any time is written."""
         with ofcase.workdir("compressible-vortex-dip-bad") as tmp:
-            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                             os.path.join(tmp, "convected-vortex"))
-            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            case, text = copy_case(tmp)
             schemes = os.path.join(case, "system", "fvSchemes")
-            with open(schemes) as f:
-                text = f.read()
             with open(schemes, "w") as f:
                 f.write(text.replace("vpmDip h ", "vpmDip T "))
             with self.assertRaises(ofcase.CommandFailed):
@@ -257,9 +257,7 @@ class Restart(unittest.TestCase):
         maximum; measured 5e-15). Stock rhoPimpleFoam, which rebuilds he from T and K from
         U without old times, drifts by ~1e-4 on the same case (printed for comparison)."""
         with ofcase.workdir("compressible-vortex-restart") as tmp:
-            ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                             os.path.join(tmp, "convected-vortex"))
-            case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
+            case, _ = copy_case(tmp)
             stock, _ = self.restart_drift(case, "stock-h0.1", "rhoPimpleFoam")
             vpm, log = self.restart_drift(case, "vpm-h0.1", "vpmRhoPimpleFoam")
             for field in vpm:
