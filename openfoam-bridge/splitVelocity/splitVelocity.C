@@ -572,6 +572,23 @@ void Foam::splitVelocity::constrainUtilde()
 }
 
 
+// * * * * * * * * * * * * * Static Member Functions * * * * * * * * * * * * //
+
+Foam::fileName Foam::splitVelocity::configFile(const Time& runTime)
+{
+    // Absolute, from the case the solver was started on (-case DIR, or the working
+    // directory): constant() alone is the relative word "constant", which would be looked
+    // up in the working directory and silently give the stock solver under -case. A
+    // decomposed case's processor directories take the case's own file.
+    const fileName local(runTime.path()/runTime.constant()/"vpmProperties.toml");
+    if (isFile(local) || !runTime.processorCase())
+    {
+        return local;
+    }
+    return runTime.globalPath()/runTime.constant()/"vpmProperties.toml";
+}
+
+
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
 
 namespace Foam
@@ -617,7 +634,7 @@ Foam::splitVelocity::splitVelocity
     seedTime_(0),
     transferError_(0)
 {
-    const fileName config(mesh_.time().constant()/"vpmProperties.toml");
+    const fileName config(configFile(mesh_.time()));
     if (!isFile(config))
     {
         Info<< "splitVelocity: no " << config.name()

@@ -38,6 +38,7 @@ Description
 
 SourceFiles
     splitVelocity.C
+    splitVelocityOptions.C
 
 \*---------------------------------------------------------------------------*/
 
@@ -53,6 +54,11 @@ SourceFiles
 
 namespace Foam
 {
+
+namespace fv
+{
+    class optionList;
+}
 
 class splitVelocity
 {
@@ -227,6 +233,10 @@ class splitVelocity
         //- x, y of a list of points
         static void xy(const UList<point>& pts, std::vector<double>& x, std::vector<double>& y);
 
+        //- The case's constant/vpmProperties.toml as an absolute path (the -case
+        //  directory's, or the undecomposed case's for a processor directory without one)
+        static fileName configFile(const Time& runTime);
+
 
 public:
 
@@ -378,6 +388,30 @@ public:
 
         //- u = u~ + u^ (U's fixed-value patches keep u_b)
         void correctU();
+
+        // The case's fvOptions (splitVelocityOptions.C): options that name U act on
+        // the total velocity of the equation solved for Utilde; those that name Utilde
+        // act on it; without the coupling each is the stock call on U
+
+            //- Does any option name U while the coupling is on?
+            bool optionsOnU(const fv::optionList& fvOptions) const;
+
+            //- The options' sources for the momentum equation, fvOptions(U) in stock
+            tmp<fvVectorMatrix> momentumOptions(fv::optionList& fvOptions);
+
+            //- The same for the compressible momentum equation, fvOptions(rho, U)
+            tmp<fvVectorMatrix> momentumOptions
+            (
+                fv::optionList& fvOptions,
+                const volScalarField& rho
+            );
+
+            //- The options' constraints on the momentum equation,
+            //  fvOptions.constrain(UEqn) in stock
+            void constrainOptions(fv::optionList& fvOptions, fvVectorMatrix& UEqn);
+
+            //- The options' corrections of the velocity, fvOptions.correct(U) in stock
+            void correctOptions(fv::optionList& fvOptions);
 
         //- Total vorticity: curl of u~ plus omega^ of the particles at cell centres
         tmp<volVectorField> vorticity() const;

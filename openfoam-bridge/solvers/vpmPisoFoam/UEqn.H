@@ -10,12 +10,12 @@ fvVectorMatrix UEqn
   + MRF.DDt(Ut)
   + turbulence->divDevReff(Ut)
  ==
-    fvOptions(Ut)
+    vpm.momentumOptions(fvOptions)
 );
 
 UEqn.relax();
 
-fvOptions.constrain(UEqn);
+vpm.constrainOptions(fvOptions, UEqn);
 
 if (piso.momentumPredictor())
 {
@@ -34,5 +34,5 @@ if (piso.momentumPredictor())
         solve(UEqn == -fvc::grad(p));
     }
 
-    fvOptions.correct(Ut);
+    vpm.correctOptions(fvOptions);
 }

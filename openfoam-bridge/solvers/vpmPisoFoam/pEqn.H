@@ -63,7 +63,7 @@ while (piso.correctNonOrthogonal())
 if (vpm.active())
 {
     Ut.correctBoundaryConditions();
-    fvOptions.correct(Ut);
+    vpm.correctOptions(fvOptions);
     vpm.correctU();
 }
 else

@@ -10,13 +10,13 @@ tmp<fvVectorMatrix> tUEqn
   + MRF.DDt(rho, Ut)
   + turbulence->divDevRhoReff(Ut)
  ==
-    fvOptions(rho, Ut)
+    vpm.momentumOptions(fvOptions, rho)
 );
 fvVectorMatrix& UEqn = tUEqn.ref();
 
 UEqn.relax();
 
-fvOptions.constrain(UEqn);
+vpm.constrainOptions(fvOptions, UEqn);
 
 // Split velocity: the particle source rho a + mu_eff Lap(Uhat) as a face force
 // beside snGrad(p), as buoyancy
@@ -54,6 +54,6 @@ if (pimple.momentumPredictor())
         solve(UEqn == -fvc::grad(p));
     }
 
-    fvOptions.correct(Ut);
+    vpm.correctOptions(fvOptions);
     K = 0.5*magSqr(Ut);
 }

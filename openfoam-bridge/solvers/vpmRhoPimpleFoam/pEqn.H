@@ -108,7 +108,7 @@ if (vpm.active())
       : vpm.reconstructFlux(vpmForce() - fvc::snGrad(p)*mesh.magSf())
     );
     Ut.correctBoundaryConditions();
-    fvOptions.correct(Ut);
+    vpm.correctOptions(fvOptions);
     phiT = phi - fvc::interpolate(rho)*vpm.phiHat();
     vpm.correctU();
     K = 0.5*magSqr(Ut);
