@@ -54,6 +54,12 @@ pub fn write_field(path: &Path, tx: &[f64], ty: &[f64], field: &Induced) -> Resu
     write_table(path, &cols, is_npy(path))
 }
 
+/// Write a scalar field at the targets: columns x,y,<name>, as CSV or, for a `.npy` path,
+/// a C-order float64 array of shape (M,3).
+pub fn write_scalar_field(path: &Path, tx: &[f64], ty: &[f64], name: &'static str, field: &[f64]) -> Result<()> {
+    write_table(path, &[("x", tx), ("y", ty), (name, field)], is_npy(path))
+}
+
 /// Write particles as CSV with header x,y,gamma,sigma (whatever the extension), and a
 /// column h_dip when they carry an enthalpy dip, readable back by [`read_particles`] with
 /// bit-identical values.

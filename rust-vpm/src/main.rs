@@ -37,6 +37,10 @@ enum Command {
     ///
     /// Writes a results table with achieved error, seconds and points per second.
     Bench(cli::bench::BenchArgs),
+    /// Evaluate the particles' vorticity (Eqs. 4–6) at target points.
+    ///
+    /// PARTICLES has columns x,y,gamma,sigma; TARGETS has x,y. OUT receives x,y,omega.
+    Vorticity(cli::vorticity::VorticityArgs),
 }
 
 fn main() -> ExitCode {
@@ -51,6 +55,7 @@ fn main() -> ExitCode {
         Command::Induce(a) => cli::induce::run(a),
         Command::Run(a) => cli::run::run(a),
         Command::Bench(a) => cli::bench::run(a),
+        Command::Vorticity(a) => cli::vorticity::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

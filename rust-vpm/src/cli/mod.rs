@@ -3,3 +3,4 @@
 pub mod bench;
 pub mod induce;
 pub mod run;
+pub mod vorticity;
