@@ -1,4 +1,6 @@
-"""The homentropic Lamb-Oseen core of the compressible convected vortex.
+"""The homentropic core of a compressible vortex in cyclostrophic balance (Lamb-Oseen
+here; cases/bvi-naca0012's setupFields derives the Scully profile from it), used by
+cases/compressible-vortex and cases/bvi-naca0012.
 
 A steady inviscid vortex of u_theta(r) = Gamma/(2 pi r) (1 - exp(-r^2/r_c^2)) is in
 cyclostrophic balance, dp/dr = rho u_theta^2/r; homentropic (p/rho^gamma uniform), so
@@ -15,17 +17,17 @@ rule on r in [0, 30 r_c] with the tail (Gamma/2 pi)^2/(2 r^2) beyond.
 
 import bisect
 import math
-import re
+
+from . import foam
 
 
 def thermo_constants(path):
     """(Cp, R) from constant/thermophysicalProperties (hConst, perfectGas)."""
-    text = open(path).read()
-    cp = re.search(r"^\s*Cp\s+([-+0-9.eE]+)\s*;", text, re.M)
-    mw = re.search(r"^\s*molWeight\s+([-+0-9.eE]+)\s*;", text, re.M)
-    if not cp or not mw:
+    cp = foam.sub_entry(path, "mixture", "thermodynamics", "Cp")
+    mw = foam.sub_entry(path, "mixture", "specie", "molWeight")
+    if cp is None or mw is None:
         raise SystemExit(f"{path}: expected hConst thermodynamics (Cp) and molWeight")
-    return float(cp.group(1)), 8314.47 / float(mw.group(1))
+    return float(cp), 8314.47 / float(mw)
 
 
 class Core:

@@ -5,7 +5,8 @@
 # failed.
 set -uo pipefail
 cd "$(dirname "$0")/.."
-# rust: the toolchain; post: the .venv (matplotlib, pyvista, meshio) the report tests use
+# rust: the toolchain; post: the .venv (foamlib, matplotlib, pyvista, meshio) the cases'
+# scripts, the report and the OpenFOAM tests run in
 bash scripts/install-deps.sh rust post || exit 1
 [ -d "$HOME/.cargo/bin" ] && export PATH="$HOME/.cargo/bin:$PATH"
 rc=0

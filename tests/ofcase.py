@@ -1,4 +1,4 @@
-"""Helpers for the OpenFOAM integration tests (Python stdlib only).
+"""Helpers for the OpenFOAM integration tests (run in <repo>/.venv: tests/run.sh).
 
 - ``workdir(name)``: a temporary directory, removed on success, kept (path printed) on failure.
 - ``copy_case(src, dst)``: copy a case, decompressing ``*.gz`` files (Debian's tutorials).
@@ -6,8 +6,8 @@
   ``scripts/openfoam-env.sh`` and a timeout; output goes to ``log.<app>``.
 - ``set_entry(case, 'system/controlDict', 'endTime', '3')``: set a dictionary entry.
 - ``compare_trees(a, b)``: byte-for-byte comparison of two case folders.
-- ``read_field(path)``: parse an OpenFOAM ASCII field (volScalarField, volVectorField, ...):
-  ``f.internal`` is a list of floats (scalars) or of tuples (vectors, tensors).
+- ``read_field(path)``: an OpenFOAM field (volScalarField, volVectorField, ...) read with
+  post/foam.py: ``f.internal`` is a list of floats (scalars) or of lists (vectors, tensors).
 - ``time_dirs(case)``, ``n_cells(case)``, ``cell_centres(case, time)``.
 """
 
@@ -21,6 +21,12 @@ import sys
 import tempfile
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, REPO)
+from post import foam  # noqa: E402
+
+# A case copied into a test folder finds the toolkit (post/), RunFunctions, the solvers
+# and .venv through VPM_REPO (cases/RunFunctions)
+os.environ.setdefault("VPM_REPO", REPO)
 ENV_SCRIPT = os.path.join(REPO, "scripts", "openfoam-env.sh")
 TUTORIALS = "/usr/share/doc/openfoam-examples/examples"
 
@@ -105,14 +111,6 @@ class CommandFailed(AssertionError):
 last_returncode = None  # of the last run(): an int, or a string for a timeout
 
 
-def copy_sibling_cases(tmp, *names):
-    """Copy cases/<name> (without runs/) into tmp for a case that borrows their scripts
-    (foamfields.py, vortexcore.py, setupFields) through ../<name>."""
-    for name in names:
-        shutil.copytree(os.path.join(REPO, "cases", name), os.path.join(tmp, name),
-                        ignore=shutil.ignore_patterns("runs", "__pycache__", "*.png"))
-
-
 def run(case, *cmd, log=None, timeout=300, env=None, check=True):
     """Run cmd in the case folder with the OpenFOAM environment; stdout+stderr go to
     case/log.<name> (name: log, or the application; 'mpirun -np 2 app' gives app.parallel).
@@ -172,19 +170,8 @@ def write_file(case, rel, text):
 
 
 def time_dirs(case, include_zero=True):
-    """Names of the time folders of a case, sorted by time value."""
-    out = []
-    for d in os.listdir(case):
-        if not os.path.isdir(os.path.join(case, d)):
-            continue
-        try:
-            t = float(d)
-        except ValueError:
-            continue
-        if t == 0 and not include_zero:
-            continue
-        out.append((t, d))
-    return [d for _, d in sorted(out)]
+    """Names of the time folders of a case, sorted by time value (post/foam.py)."""
+    return [name for _, name in foam.time_dirs(case, zero=include_zero)]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -235,134 +222,28 @@ def first_difference(path_a, path_b, context=2):
 
 
 # ---------------------------------------------------------------------------------------------
-# Reading OpenFOAM ASCII files
-
-N_COMPONENTS = {"scalar": 1, "label": 1, "vector": 3, "sphericalTensor": 1,
-                "symmTensor": 6, "tensor": 9}
-_CLASS_TYPE = {"Scalar": "scalar", "Vector": "vector", "SphericalTensor": "sphericalTensor",
-               "SymmTensor": "symmTensor", "Tensor": "tensor"}
-
+# Reading OpenFOAM files: the project's reader, post/foam.py (foamlib)
 
 class Field:
-    """An OpenFOAM field file. internal: list of floats (scalar fields) or tuples;
-    uniform: True when the file says 'internalField uniform ...' (then internal has one
-    value, or n values if read_field got n)."""
+    """An OpenFOAM field file's internalField: internal is a list of floats (scalar fields)
+    or of lists (vectors, tensors)."""
 
-    def __init__(self, cls, obj, dimensions, internal, uniform, value_type):
-        self.cls, self.object, self.dimensions = cls, obj, dimensions
-        self.internal, self.uniform, self.value_type = internal, uniform, value_type
+    def __init__(self, internal):
+        self.internal = internal
 
     def __len__(self):
         return len(self.internal)
 
-    def __repr__(self):
-        return (f"Field({self.cls} {self.object}, {len(self.internal)} values"
-                f"{', uniform' if self.uniform else ''})")
-
-
-def _read_text(path):
-    if not os.path.exists(path) and os.path.exists(path + ".gz"):
-        path += ".gz"
-    if path.endswith(".gz"):
-        with gzip.open(path, "rt") as f:
-            return f.read()
-    with open(path) as f:
-        return f.read()
-
-
-def strip_comments(text):
-    text = re.sub(r"/\*.*?\*/", " ", text, flags=re.S)
-    return re.sub(r"//[^\n]*", " ", text)
-
-
-def _header(text):
-    m = re.search(r"FoamFile\s*\{(.*?)\}", text, re.S)
-    if not m:
-        return {}
-    return dict(re.findall(r"(\w+)\s+\"?([^;\"]*)\"?\s*;", m.group(1)))
-
-
-def _parse_value(tok, ncomp):
-    tok = tok.strip()
-    if ncomp == 1:
-        return float(tok)
-    nums = tok.strip("()").split()
-    if len(nums) != ncomp:
-        raise ValueError(f"expected {ncomp} components, got '{tok}'")
-    return tuple(float(x) for x in nums)
-
-
-def parse_list_entry(text, pos, ncomp):
-    """Parse 'uniform VALUE;' or 'nonuniform List<T> N (...)' / 'N{VALUE}' at text[pos:].
-    Returns (values, uniform, type_or_None)."""
-    m = re.compile(r"\s*uniform\s+([^;]*);").match(text, pos)
-    if m:
-        return [_parse_value(m.group(1), ncomp)], True, None
-    m = re.compile(r"\s*nonuniform\s+List<(\w+)>\s*(\d+)\s*([({])").match(text, pos)
-    if not m:
-        raise ValueError(f"cannot parse list entry near: {text[pos:pos + 80]!r}")
-    vtype, n, opener = m.group(1), int(m.group(2)), m.group(3)
-    ncomp = N_COMPONENTS.get(vtype, ncomp)
-    if opener == "{":
-        end = text.index("}", m.end())
-        return [_parse_value(text[m.end():end], ncomp)] * n, False, vtype
-    # Find the closing parenthesis of the list: vectors nest one level.
-    depth, i = 1, m.end()
-    if ncomp == 1:
-        i = text.index(")", i) + 1
-    else:
-        while depth:
-            c = text[i]
-            if c == "(":
-                depth += 1
-            elif c == ")":
-                depth -= 1
-            i += 1
-    body = text[m.end():i - 1]
-    if ncomp == 1:
-        values = [float(x) for x in body.split()]
-    else:
-        nums = body.replace("(", " ").replace(")", " ").split()
-        if len(nums) != n * ncomp:
-            raise ValueError(f"list of {n} {vtype}: found {len(nums)} numbers")
-        f = [float(x) for x in nums]
-        values = [tuple(f[k:k + ncomp]) for k in range(0, len(f), ncomp)]
-    if len(values) != n:
-        raise ValueError(f"list announces {n} values, found {len(values)}")
-    return values, False, vtype
-
 
 def read_field(path, n=None):
-    """Parse an ASCII OpenFOAM field file (volScalarField, volVectorField, surfaceScalarField,
-    ..., also *.gz). If n is given, a uniform internalField is expanded to n values."""
-    text = _read_text(path)
-    head = _header(text)
-    if head.get("format", "ascii") != "ascii":
-        raise ValueError(f"{path}: only ASCII fields are supported (format {head['format']})")
-    cls = head.get("class", "")
-    vtype = "scalar"
-    for suffix, t in _CLASS_TYPE.items():
-        if cls.endswith(suffix + "Field"):
-            vtype = t
-    body = strip_comments(text[text.index("}", text.index("FoamFile")) + 1:])
-    dm = re.search(r"\bdimensions\s+\[([^\]]*)\]", body)
-    dims = [float(x) for x in dm.group(1).split()] if dm else None
-    im = re.search(r"\binternalField\b", body)
-    if not im:
-        raise ValueError(f"{path}: no internalField")
-    values, uniform, t = parse_list_entry(body, im.end(), N_COMPONENTS[vtype])
-    if uniform and n is not None:
-        values = values * n
-    return Field(cls, head.get("object"), dims, values, uniform, t or vtype)
+    """An OpenFOAM field file (volScalarField, volVectorField, ..., also *.gz) read with
+    post/foam.py. A uniform internalField is expanded to n values (one without n)."""
+    return Field(foam.read_internal(path, 1 if n is None else n).tolist())
 
 
 def n_cells(case):
     """Number of cells of the case's mesh (from the note in constant/polyMesh/owner)."""
-    text = _read_text(os.path.join(case, "constant", "polyMesh", "owner"))
-    m = re.search(r"nCells:\s*(\d+)", text)
-    if not m:
-        raise ValueError("no nCells note in constant/polyMesh/owner")
-    return int(m.group(1))
+    return foam.n_cells(case)
 
 
 def cell_centres(case, time):

@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# OpenFOAM integration tests: build the solvers (scripts/build-openfoam.sh, incremental),
-# then run every tests/test_*.py with Python's unittest. Exits non-zero if any test fails.
+# OpenFOAM integration tests: build the solvers (scripts/build-openfoam.sh, incremental) and
+# the library's command-line tool (target/release/vpm: the pictures' and the seeding scene's
+# particle vorticity), then run every tests/test_*.py with Python's unittest in the
+# project's <repo>/.venv (foamlib, numpy, meshio: post/; made by scripts/install-deps.sh
+# post if missing). Exits non-zero if any test fails.
 #
 # Usage: tests/run.sh [--no-build] [pattern ...]
 #   pattern      run only test files whose name contains it (e.g. identity)
-#   --no-build   do not call scripts/build-openfoam.sh (use the solvers already built)
+#   --no-build   do not build (use the solvers and target/release/vpm already built)
 # Environment: VPM_KEEP_TMP=1 keeps every test folder (failed tests always keep theirs and
 # print the path); VPM_TEST_TMP=DIR puts them under DIR; CARGO_TARGET_DIR as for cargo.
 set -uo pipefail
@@ -15,15 +18,21 @@ build=1; patterns=()
 for a in "$@"; do
   case "$a" in
     --no-build) build=0 ;;
-    -h|--help) sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) patterns+=("$a") ;;
   esac
 done
 
 if [ $build -eq 1 ]; then
   bash scripts/build-openfoam.sh || { echo "tests/run.sh: the solver build failed" >&2; exit 1; }
+  [ -d "$HOME/.cargo/bin" ] && export PATH="$HOME/.cargo/bin:$PATH"
+  cargo build --release --quiet -p rust-vpm --bin vpm \
+    || { echo "tests/run.sh: cargo build -p rust-vpm (vpm) failed" >&2; exit 1; }
 fi
-command -v python3 >/dev/null || { echo "tests/run.sh: python3 not found (apt-get install python3)" >&2; exit 1; }
+PY="$REPO/.venv/bin/python"
+if ! [ -x "$PY" ] || ! "$PY" -c "import foamlib, numpy, meshio" 2>/dev/null; then
+  bash scripts/install-deps.sh post || { echo "tests/run.sh: scripts/install-deps.sh post failed" >&2; exit 1; }
+fi
 
 files=()
 for f in tests/test_*.py tests/stability/test_*.py; do
@@ -42,7 +51,7 @@ for f in "${files[@]}"; do
   echo "=== $f"
   t0=$SECONDS
   # One process per file: a crash or hang in one file does not hide the others' results.
-  if (cd "$(dirname "$f")" && PYTHONDONTWRITEBYTECODE=1 python3 -m unittest -v "$(basename "${f%.py}")" 2>&1); then :; else failed+=("$f"); fi
+  if (cd "$(dirname "$f")" && PYTHONDONTWRITEBYTECODE=1 "$PY" -m unittest -v "$(basename "${f%.py}")" 2>&1); then :; else failed+=("$f"); fi
   took[$f]=$((SECONDS - t0))
 done
 

@@ -79,9 +79,8 @@ class BviShort(unittest.TestCase):
     def setUpClass(cls):
         cls._tmp = ofcase.workdir("bvi-naca0012")
         tmp = cls._tmp.__enter__()
-        # setupFields, analyse and the mesh script are the case's own
+        # setupFields, analyse and the mesh script are the case's own (on post/)
         cls.case = os.path.join(tmp, "bvi-naca0012")
-        ofcase.copy_sibling_cases(tmp, "convected-vortex", "compressible-vortex")
         shutil.copytree(CASE, cls.case, ignore=shutil.ignore_patterns(
             "runs", "*.png", "lift.csv", "results.*", "__pycache__"))
         # Allrun exits non-zero when a solver stops; the histories say how far it got

@@ -80,8 +80,6 @@ class CaseOption(unittest.TestCase):
     def check(self, scene, variant, allrun_args, solver):
         with ofcase.workdir(f"case-option-{scene}") as tmp:
             case = ofcase.copy_case(os.path.join(CASES, scene), os.path.join(tmp, scene))
-            if scene != "convected-vortex":
-                ofcase.copy_sibling_cases(tmp, "convected-vortex")
             ofcase.run(case, "./Allrun", "--only", variant, *allrun_args, "--no-analyse",
                        log="Allrun", timeout=300)
             here = os.path.join(case, "runs", variant)
@@ -118,8 +116,6 @@ class MomentumOptions(unittest.TestCase):
 
     def run_variants(self, tmp, scene, variants, allrun_args, options, gamma=None):
         case = ofcase.copy_case(os.path.join(CASES, scene), os.path.join(tmp, scene))
-        if scene != "convected-vortex":
-            ofcase.copy_sibling_cases(tmp, "convected-vortex")
         write_fv_options(case, options)
         if gamma is not None:
             set_vortex_gamma(case, gamma)

@@ -37,9 +37,6 @@ def run_case(tmp, name, skew):
     cellForce's debug fields; skew: x shift of the top edge (m) over the height of 4 m."""
     root = os.path.join(tmp, name)
     os.makedirs(root)
-    # The case borrows setupFields, analyse and foamfields from its sibling
-    ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                     os.path.join(root, "convected-vortex"))
     case = ofcase.copy_case(CASE, os.path.join(root, "compressible-vortex"))
     with open(os.path.join(case, "system", "fvSolution")) as f:
         text = f.read()
@@ -70,22 +67,13 @@ def run_case(tmp, name, skew):
 
 def boundary_cells(run):
     """Cells with a face on a non-empty patch (from constant/polyMesh)."""
-    mesh = os.path.join(run, "constant", "polyMesh")
-    with open(os.path.join(mesh, "owner")) as f:
-        text = ofcase.strip_comments(f.read())
-    body = text[text.index("}", text.index("FoamFile")) + 1:]
-    m = re.search(r"(\d+)\s*\(([^)]*)\)", body)
-    owner = [int(x) for x in m.group(2).split()]
-    assert len(owner) == int(m.group(1)), "could not read constant/polyMesh/owner"
-    with open(os.path.join(mesh, "boundary")) as f:
-        text = ofcase.strip_comments(f.read())
+    owner = ofcase.foam.owner(run).tolist()
     cells = set()
-    for name, body in re.findall(r"(\w+)\s*\{([^}]*)\}", text):
-        if "startFace" not in body or re.search(r"type\s+empty\s*;", body):
+    for name, patch in ofcase.foam.boundary(run):
+        if patch["type"] == "empty":
             continue
-        start = int(re.search(r"startFace\s+(\d+)", body).group(1))
-        n = int(re.search(r"nFaces\s+(\d+)", body).group(1))
-        cells.update(int(owner[i]) for i in range(start, start + n))
+        start, n = int(patch["startFace"]), int(patch["nFaces"])
+        cells.update(owner[i] for i in range(start, start + n))
     return cells
 
 

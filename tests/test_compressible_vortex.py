@@ -34,18 +34,14 @@ def rows(case, name):
 
 
 def copy_case(tmp):
-    """Copy the case and its sibling, whose setupFields, analyse and foamfields it
-    borrows, into tmp; return the case and the text of its system/fvSchemes."""
-    ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"),
-                     os.path.join(tmp, "convected-vortex"))
+    """Copy the case into tmp; return the case and the text of its system/fvSchemes."""
     case = ofcase.copy_case(CASE, os.path.join(tmp, "compressible-vortex"))
     with open(os.path.join(case, "system", "fvSchemes")) as f:
         return case, f.read()
 
 
 def copy_and_run_short(tmp, edit=None):
-    """Copy the case (and its sibling, whose setupFields, analyse and foamfields it
-    borrows) into tmp, apply edit(case), run stock and coupled on h = r_c for 5 r_c with
+    """Copy the case into tmp, apply edit(case), run stock and coupled on h = r_c for 5 r_c with
     every step written; return the case and, at the last time, the coupled and stock rows
     of results.csv and the balances by variant."""
     case, _ = copy_case(tmp)

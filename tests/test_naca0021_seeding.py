@@ -50,7 +50,6 @@ class NacaSeedingShort(unittest.TestCase):
     def setUpClass(cls):
         cls._tmp = ofcase.workdir("naca0021-seeding")
         tmp = cls._tmp.__enter__()
-        ofcase.copy_sibling_cases(tmp, "convected-vortex")
         case = ofcase.copy_case(CASE, os.path.join(tmp, "naca0021-seeding"))
         ofcase.shutil.rmtree(os.path.join(case, "runs"), ignore_errors=True)
         py = os.path.join(REPO, ".venv", "bin", "python")

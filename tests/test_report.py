@@ -217,7 +217,7 @@ class Report(unittest.TestCase):
             ofcase.write_file(cases, "empty/Allrun", "#!/bin/sh\n")
             cv = os.path.join(cases, "convected-vortex")
             os.makedirs(cv)
-            for f in ("report.py", "analyse", "scene.py", "foamfields.py"):
+            for f in ("report.py", "analyse"):
                 shutil.copy(os.path.join(REPO, "cases", "convected-vortex", f), cv)
             ofcase.write_file(cv, "results.csv", CV_RESULTS)
 

@@ -3,20 +3,16 @@
 The variants and their measures come from this case's results.csv and balances.csv,
 written by ./analyse (which ./Allrun runs); when runs/ holds runs they do not cover, or that
 are newer, ./analyse is run again over all of runs/ into a temporary folder (stdlib only,
-seconds). The view and the run discovery are those of ../convected-vortex/report.py.
+seconds). The view is post/channel_vortex.py's, as for the incompressible scene.
 """
 
-import importlib.machinery
 import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
-sys.path.insert(0, os.path.join(HERE, "..", ".."))
-from post import results  # noqa: E402
-_base = importlib.machinery.SourceFileLoader(
-    "convected_vortex_report", os.path.join(HERE, "..", "convected-vortex", "report.py")
-).load_module()
+sys.path.insert(0, os.environ.get("VPM_REPO") or os.path.join(HERE, "..", ".."))
+from post import channel_vortex, particles, results  # noqa: E402
 
 TITLE = "Compressible convected vortex (M = 0.5)"
 DESCRIPTION = ("A homentropic Lamb-Oseen vortex (Γ = 3 U∞ r_c, r_c = 0.1 m, inviscid) carried at "
@@ -63,7 +59,7 @@ def variants():
         run = os.path.join(RUNS, name)
         label = "h = " + name.split("-h", 1)[-1]
         if kind == "coupled" and os.path.isdir(run):
-            sp = _base._spacing(run)
+            sp = particles.lattice_spacing(run)
             if sp:
                 label += ", particles %g" % sp
         out.append(dict(name=name, kind=kind, cells=int(r["cells"]),
@@ -84,7 +80,4 @@ def notes():
 
 def view(v):
     """1.4 m × 1.4 m around the exact vortex centre at the variant's time."""
-    sys.path.insert(0, os.path.join(HERE, "..", "convected-vortex"))
-    import scene
-    xc, yc = scene.Exact(scene.load(v["case_dir"] or HERE)).centre(v["time"] or 0.0)
-    return (xc - 0.7, xc + 0.7, yc - 0.7, yc + 0.7)
+    return channel_vortex.view(v["case_dir"] or HERE, v["time"])

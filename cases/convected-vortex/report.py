@@ -12,8 +12,8 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
-sys.path.insert(0, os.path.join(HERE, "..", ".."))
-from post import results  # noqa: E402
+sys.path.insert(0, os.environ.get("VPM_REPO") or os.path.join(HERE, "..", ".."))
+from post import channel_vortex, particles, results  # noqa: E402
 
 TITLE = "Convected Lamb-Oseen vortex"
 DESCRIPTION = ("A Lamb-Oseen vortex (Γ = 0.5, r_c = 0.1, ν = 1e-4) carried by the free stream "
@@ -41,17 +41,6 @@ def _run_dirs():
 def _rows():
     """results.csv's rows, or those of a fresh ./analyse over runs/ when it is stale."""
     return results.analysed(HERE, _run_dirs(), analyse_args=["--no-plot"], notes=_notes)[0]
-
-
-def _spacing(run):
-    """The particles' lattice spacing of a coupled run (constant/vpmProperties.toml)."""
-    p = os.path.join(run, "constant", "vpmProperties.toml")
-    try:
-        import tomllib
-        with open(p, "rb") as f:
-            return float(tomllib.load(f)["particles"]["spacing"])
-    except Exception:
-        return None
 
 
 def variants():
@@ -82,7 +71,7 @@ def variants():
         run = os.path.join(RUNS, name)
         label = "h = %g" % float(r["h"])
         if kind == "coupled" and os.path.isdir(run):
-            sp = _spacing(run)
+            sp = particles.lattice_spacing(run)
             if sp:
                 label += ", particles %g" % sp
         wt = [float(x["wtilde_ratio"]) for x in rs if x.get("wtilde_ratio")]
@@ -104,7 +93,4 @@ def notes():
 
 def view(v):
     """1.4 × 1.4 around the exact vortex centre at the variant's time."""
-    sys.path.insert(0, HERE)
-    import scene
-    xc, yc = scene.Exact(scene.load(v["case_dir"] or HERE)).centre(v["time"] or 0.0)
-    return (xc - 0.7, xc + 0.7, yc - 0.7, yc + 0.7)
+    return channel_vortex.view(v["case_dir"] or HERE, v["time"])

@@ -28,7 +28,6 @@ class HeadOnBvi(unittest.TestCase):
     def test_head_on_vortex_ends_stable_or_named(self):
         with ofcase.workdir("stability-bvi") as tmp:
             case = os.path.join(tmp, "bvi-naca0012")
-            ofcase.copy_sibling_cases(tmp, "convected-vortex", "compressible-vortex")
             shutil.copytree(CASE, case, ignore=shutil.ignore_patterns(
                 "runs", "*.png", "lift.csv", "results.*", "__pycache__"))
             toml = os.path.join(case, "constant", "vpmProperties.toml")
