@@ -87,7 +87,7 @@ def table(scene):
 
 
 def section(scene, rel, plot_png=None, pictures_png=None, pictures_info=None, picture_note=None,
-            verdict_list=None):
+            verdict_list=None, animation=None):
     """The markdown of a scene's section; rel(path) gives paths relative to REPORT.md."""
     L = [f"## {scene.title} (`cases/{scene.name}`)", ""]
     if scene.description:
@@ -116,12 +116,30 @@ def section(scene, rel, plot_png=None, pictures_png=None, pictures_info=None, pi
     L += [f"*Measures as `cases/{scene.name}/{src}` defines them; wall time is the solver's "
           "alone on the shared 2-core machine (±20 %).*", ""]
     if pictures_png:
-        names = ", ".join(d["variant"] for d in (pictures_info or []))
+        info = pictures_info or []
+        names = ", ".join(d["variant"] for d in info)
         L += [f"![{scene.title}: {names}]({rel(pictures_png)})", ""]
-        L += [f"*{names}: the field at the time of the table, rendered with pyvista from the "
-              "OpenFOAM time directories, on one colour scale shared by the panels (cells shown "
-              "flat, no interpolation); discs: the coupled run's vortex particles written with that "
-              "time, coloured and sized by their strength Γ.*", ""]
+        what = [f"*{names}: the vorticity at the time of the table, zoomed on the vortex, on one "
+                "colour scale symmetric about 0 and set by the vortex (the largest |value| where "
+                "the vortex is, not an airfoil's boundary layer)."]
+        if any(d.get("kind") == "cells" for d in info):
+            what.append("Stock: the cells' field read from the OpenFOAM time directories and "
+                        "rendered with pyvista, cells flat (no interpolation).")
+        if any(d.get("kind") == "total" for d in info):
+            what.append("Coupled: the total vorticity the run carries, on the picture's pixels: "
+                        "the particles' ω̂ computed by the library (`vpm vorticity`) plus the "
+                        "mesh's ω̃ = curl(Ũ) (`vorticity` − `vorticityHat`) interpolated "
+                        "linearly from the cells.")
+        if any(d.get("kind") == "cells+particles" for d in info):
+            what.append("Discs: the coupled run's vortex particles written with that time, "
+                        "coloured and sized by their strength Γ, over its `vorticity` cells "
+                        "(it wrote no `vorticityHat`, so ω̃ is not known).")
+        L += [" ".join(what) + "*", ""]
+    if animation:
+        gif, frames = animation
+        L += [f"![{scene.title}: the vortex passing]({rel(gif)})", ""]
+        L += [f"*The vortex passing: the same variants at the coupled run's {frames} written "
+              "times, drawn as above on one colour scale for all frames.*", ""]
     if picture_note:
         L += [picture_note, ""]
     return "\n".join(L) + "\n"

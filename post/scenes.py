@@ -18,6 +18,12 @@ A scene is a folder cases/<scene>/. It takes part in the report by providing eit
      or a volScalarField), ``FIELD_LABEL``;
    - optional ``view(variant)`` -> (xmin, xmax, ymin, ymax), the region the pictures show
      (default: the whole mesh);
+   - optional ``vortex(variant, t)`` -> (xmin, xmax, ymin, ymax), where the vortex is at
+     time t: the pictures' colour scale is the largest |value| inside it (default: the
+     view), not an airfoil's boundary layer;
+   - optional ``ANIMATION_VIEW`` = (xmin, xmax, ymin, ymax), the fixed region of the
+     animation of the vortex passing (report/<scene>/vortex.gif; default: the whole mesh),
+     whose frames are the coupled run's written times;
    - optional ``pictures(variants)`` -> the variant names to show side by side
      (default: stock coarsest, stock finest, coupled coarsest, see default_pictures);
    - optional ``notes()`` -> list of markdown strings printed under the scene's heading.
@@ -51,6 +57,8 @@ class Scene:
         self.notes = []
         self.field, self.field_label = "vorticity", None
         self.view = None            # callable(variant) -> bounds, or None
+        self.vortex = None          # callable(variant, t) -> bounds, or None
+        self.animation_view = None  # bounds, or None (the whole mesh)
         self.pick = None            # callable(variants) -> names, or None
         self.status = "ok"          # ok | no-results | no-provider | error
         self.message = ""
@@ -157,6 +165,8 @@ def _from_module(scene, path):
     scene.field = getattr(mod, "FIELD", "vorticity")
     scene.field_label = getattr(mod, "FIELD_LABEL", None)
     scene.view = getattr(mod, "view", None)
+    scene.vortex = getattr(mod, "vortex", None)
+    scene.animation_view = getattr(mod, "ANIMATION_VIEW", None)
     scene.pick = getattr(mod, "pictures", None)
     sys.path.insert(0, scene.dir)
     try:

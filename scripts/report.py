@@ -6,17 +6,19 @@
 For every scene under cases/ that provides its results (cases/<scene>/report.py or
 report.csv, see docs/report.md and post/scenes.py): a log-log plot of the scene's error
 against solver wall time (report/<scene>/error-vs-wall.png), the scene's error measures in
-a table, side-by-side pictures of the vorticity rendered off-screen with pyvista from the
-OpenFOAM time directories, particles drawn over it (report/<scene>/vorticity.png), and a
-sentence per coupled variant saying whether it lies below the stock curve. Scenes without
-results are listed as such.
+a table, side-by-side pictures of the vorticity zoomed on the vortex (report/<scene>/
+vorticity.png: stock's cells rendered off-screen with pyvista from the OpenFOAM time
+directories, the coupled run's total vorticity, its particles' omega^ from `vpm vorticity`
+plus the mesh's omega~, on one colour scale set by the vortex), an animation of the vortex
+passing (report/<scene>/vortex.gif), and a sentence per coupled variant saying whether it
+lies below the stock curve. Scenes without results are listed as such.
 
 --scene NAME   redo only that scene's part (repeatable); the other scenes' parts are
                taken from their last run (report/<scene>/section.md) if they had results
                then and their report.py/report.csv has not changed since, else redone
 --cases DIR    where the scenes are (default: <repo>/cases)
 --out DIR      where REPORT.md and report/ go (default: the repository root)
---no-pictures  skip the pyvista pictures (table and plot only)
+--no-pictures  skip the pictures and the animation (table and plot only)
 
 Runs in <repo>/.venv (scripts/install-deps.sh post): started with another Python that
 lacks pyvista or matplotlib, it restarts itself with <repo>/.venv/bin/python.
@@ -33,17 +35,20 @@ import time
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
-def _need_venv(pictures):
-    mods = ["matplotlib"] + (["pyvista"] if pictures else [])
-    import importlib.util
-    missing = [m for m in mods if importlib.util.find_spec(m) is None]
-    if not missing:
-        return
-    py = os.path.join(REPO, ".venv", "bin", "python")
-    if os.path.isfile(py) and os.path.realpath(sys.prefix) != os.path.realpath(os.path.join(REPO, ".venv")):
-        os.execv(py, [py, os.path.abspath(__file__)] + sys.argv[1:])
-    sys.exit(f"report: {', '.join(missing)} not importable; run scripts/install-deps.sh post "
-             f"(it makes {os.path.join(REPO, '.venv')})")
+def animate(sc, chosen, out_gif, label, render):
+    """The scene's animation of the vortex passing: the picture variants stacked, in the
+    scene's ANIMATION_VIEW, at the written times of the coupled run (of the first variant
+    without one). Returns (path, frames), or None when there is no time to show."""
+    lead = next((v for v in chosen if v["kind"] == "coupled"), chosen[0])
+    times = render.frame_times(lead["case_dir"], sc.field)
+    if not times:
+        return None
+    rows = [dict(variant=v["name"], case_dir=v["case_dir"], field=sc.field,
+                 bounds=sc.animation_view,
+                 vortex=(lambda t, v=v: sc.vortex(v, t)) if sc.vortex else None)
+            for v in chosen]
+    n = render.animation(rows, times, out_gif, label, title=sc.title)
+    return out_gif, n
 
 
 def main():
@@ -53,8 +58,9 @@ def main():
     ap.add_argument("--out", default=REPO)
     ap.add_argument("--no-pictures", action="store_true")
     a = ap.parse_args()
-    _need_venv(not a.no_pictures)
     sys.path.insert(0, REPO)
+    import post
+    post.require_venv(["matplotlib", "numpy", "foamlib"] + ([] if a.no_pictures else ["pyvista"]))
     from post import markdown, plot, scenes
 
     t0 = time.time()
@@ -92,7 +98,7 @@ def main():
         if os.path.isdir(sdir):
             shutil.rmtree(sdir)
         os.makedirs(sdir)
-        plot_png = pics_png = info = None
+        plot_png = pics_png = info = gif = None
         note = None
         vs = []
         if sc.status == "error":
@@ -116,18 +122,20 @@ def main():
                         sub += f", {sc.primary_label} {v[sc.primary]:.3g}"
                     panels.append(dict(variant=v["name"], case_dir=v["case_dir"], time=v["time"],
                                        field=sc.field, subtitle=sub,
-                                       bounds=sc.view(v) if sc.view else None))
+                                       bounds=sc.view(v) if sc.view else None,
+                                       vortex=sc.vortex(v, v["time"]) if sc.vortex else None))
                 lab = sc.field_label or ("ω_z" if sc.field == "vorticity" else sc.field)
                 try:
                     pics_png = os.path.join(sdir, "vorticity.png")
                     info = render.side_by_side(panels, pics_png, lab)
+                    gif = animate(sc, chosen, os.path.join(sdir, "vortex.gif"), lab, render)
                 except Exception as e:
                     import traceback
                     traceback.print_exc()
                     pics_png = None
                     note = f"*Pictures failed: {type(e).__name__}: {e}.*"
                     failed.append(f"{name}: pictures: {e}")
-        md = markdown.section(sc, rel, plot_png, pics_png, info, note, vs)
+        md = markdown.section(sc, rel, plot_png, pics_png, info, note, vs, gif)
         summ = dict(scene=name, title=sc.title, status=sc.status, message=sc.message,
                     primary=sc.primary_label,
                     coupled=[dict(variant=d["variant"]["name"], wall_s=d["variant"]["wall_s"],

@@ -22,7 +22,7 @@ import tempfile
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, REPO)
-from post import foam  # noqa: E402
+from post import foam, particles  # noqa: E402
 
 # A case copied into a test folder finds the toolkit (post/), RunFunctions, the solvers
 # and .venv through VPM_REPO (cases/RunFunctions)

@@ -165,9 +165,9 @@ class ParticleDip(unittest.TestCase):
             last = [r for r in res if float(r["t"]) == tend][0]
             run_dir = os.path.join(case, "runs", "vpm-h0.1")
             name = max((d for d in os.listdir(run_dir) if d.replace(".", "").isdigit()), key=float)
-            with open(os.path.join(run_dir, name, "uniform", "vpmParticles.csv")) as f:
-                P = [(float(r["x"]), float(r["gamma"]), float(r.get("h_dip") or 0.0))
-                     for r in csv.DictReader(f)]
+            parts = ofcase.particles.at(run_dir, name)
+            P = list(zip(parts["x"].tolist(), parts["gamma"].tolist(),
+                         parts.get("h_dip", 0.0 * parts["x"]).tolist()))
             if dip:
                 # a uniform mesh: the particles' face values on every internal face
                 with open(os.path.join(run_dir, "log.vpmRhoPimpleFoam")) as f:

@@ -106,13 +106,9 @@ class Restart(unittest.TestCase):
                 print(f"\n  restart at 0.5, t = 1: max |{field} straight - restarted| = {diff:.2e}"
                       f" (of max {scale:.3g})", end="")
                 self.assertLessEqual(diff, 1e-12 * scale, field)
-            with open(os.path.join(straight, "1", "uniform", "vpmParticles.csv")) as f:
-                pa = list(csv.reader(f))
-            with open(os.path.join(split, "1", "uniform", "vpmParticles.csv")) as f:
-                pb = list(csv.reader(f))
-            self.assertEqual(len(pa), len(pb))
-            worst = max(abs(float(x) - float(y)) for ra, rb in zip(pa[1:], pb[1:])
-                        for x, y in zip(ra, rb))
+            pa, pb = ofcase.particles.at(straight, "1"), ofcase.particles.at(split, "1")
+            self.assertEqual(len(pa["x"]), len(pb["x"]))
+            worst = max(float(abs(pa[c] - pb[c]).max()) for c in pa)
             self.assertLessEqual(worst, 1e-12)
 
 

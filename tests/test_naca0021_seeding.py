@@ -119,8 +119,8 @@ class NacaSeedingShort(unittest.TestCase):
         self.assertLess(abs(part - g0) / g0, 0.15, "the particles carry the vortex's circulation")
         P = []
         t = [d for d in ofcase.time_dirs(self.run_dir) if d != "0"][-1]
-        with open(os.path.join(self.run_dir, t, "uniform", "vpmParticles.csv")) as f:
-            P = [(float(r["x"]), float(r["y"]), float(r["gamma"])) for r in csv.DictReader(f)]
+        parts = ofcase.particles.at(self.run_dir, t)
+        P = list(zip(parts["x"].tolist(), parts["y"].tolist(), parts["gamma"].tolist()))
         yc = sum(y * g for _, y, g in P) / sum(g for _, _, g in P)
         self.assertLess(abs(yc + 0.45), 0.1, "the particles' centroid is on the vortex path")
         peak0 = 0.2 / (3.141592653589793 * 0.01)

@@ -18,7 +18,6 @@ start: the vortex is on the mesh (h = 0.1) and a seeding line at x = 0.4 (y from
   any time directory is written.
 """
 
-import csv
 import os
 import re
 import sys
@@ -49,8 +48,8 @@ def circulation(run, name, ncells, xs, x0=-2.0, x1=8.0):
     wh = ofcase.read_field(os.path.join(run, name, "vorticityHat"), ncells)
     area = 40.0 / ncells
     mesh = sum(a[2] - b[2] for a, b, x in zip(w.internal, wh.internal, xs) if x0 < x < x1) * area
-    with open(os.path.join(run, name, "uniform", "vpmParticles.csv")) as f:
-        particles = sum(float(r["gamma"]) for r in csv.DictReader(f) if x0 < float(r["x"]) < x1)
+    parts = ofcase.particles.at(run, name)
+    particles = sum(g for x, g in zip(parts["x"].tolist(), parts["gamma"].tolist()) if x0 < x < x1)
     return mesh, particles
 
 

@@ -12,10 +12,11 @@ Primary error: the lift error against stock rhoPimpleFoam on the fine mesh, max 
 
 import os
 import sys
+import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
-sys.path.insert(0, os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.environ.get("VPM_REPO") or os.path.join(HERE, "..", ".."))
 from post import results  # noqa: E402
 from post.scenes import NoResults  # noqa: E402
 U = 272.25
@@ -46,6 +47,15 @@ def _rows():
     return results.analysed(HERE, runs, analyse_args=["--no-pictures"], notes=_notes)[0]
 
 
+def _start_x(run):
+    """The vortex's start x0 of a run (its vortex.toml), -5 without one."""
+    toml = os.path.join(run, "vortex.toml")
+    if not os.path.isfile(toml):
+        return -5.0
+    with open(toml, "rb") as f:
+        return float(tomllib.load(f)["vortex"][0]["x"])
+
+
 def _f(r, k):
     v = r.get(k)
     return float(v) if v not in (None, "") else None
@@ -60,12 +70,7 @@ def variants():
             continue
         kind = "coupled" if "vpm-" in name else "stock"
         run = os.path.join(RUNS, name)
-        x0 = -5.0
-        if os.path.isfile(os.path.join(run, "vortex.toml")):
-            import re
-            m = re.search(r"^x\s*=\s*([-+0-9.eE]+)", open(os.path.join(run, "vortex.toml")).read(), re.M)
-            if m:
-                x0 = float(m.group(1))
+        x0 = _start_x(run)
         err = _f(r, "max_dcl_err")
         if r.get("complete") != "True":
             _notes.append("**%s stopped at X_v = %s** (did not run to completion); its lift "
@@ -94,7 +99,20 @@ def notes():
 
 
 def view(v):
-    return (-1.0, 2.0, -0.8, 0.6)
+    """1.4 c × 1.0 c around the vortex under the leading edge at X_v = 0 (the pictures'
+    time), with the front half of the airfoil."""
+    return (-0.7, 0.7, -0.75, 0.25)
+
+
+def vortex(v, t):
+    """Where the vortex is at time t: 3 r_c (0.15 c) either side of its nominal centre
+    (x0 + U t, -0.26), up to y = -0.14, below the airfoil's surface vorticity."""
+    x = _start_x(v["case_dir"] or "") + U * t
+    return (x - 0.15, x + 0.15, -0.41, -0.14)
+
+
+# The animation: the vortex's path from X_v = -5 past the airfoil to X_v = 2.5
+ANIMATION_VIEW = (-5.5, 3.0, -1.0, 0.6)
 
 
 def pictures(vs):

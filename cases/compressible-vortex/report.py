@@ -81,3 +81,12 @@ def notes():
 def view(v):
     """1.4 m × 1.4 m around the exact vortex centre at the variant's time."""
     return channel_vortex.view(v["case_dir"] or HERE, v["time"])
+
+
+def vortex(v, t):
+    """Where the vortex is at time t: 1 m × 1 m (10 r_c) around its exact centre."""
+    return channel_vortex.view(v["case_dir"] or HERE, t, half=0.5)
+
+
+# The animation: the channel from the vortex's start (x = 0) to its end (x = 5 at t = 5)
+ANIMATION_VIEW = (-0.8, 5.8, -1.1, 1.1)

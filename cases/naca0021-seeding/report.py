@@ -12,12 +12,13 @@ the stock fine run itself and so cannot be the log-log curve's error; the vortex
 peak is an absolute reference (nu = 1e-5 spreads the core by 2% in r_c^2 over the run).
 """
 
+import json
 import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RUNS = os.path.join(HERE, "runs")
-sys.path.insert(0, os.path.join(HERE, "..", ".."))
+sys.path.insert(0, os.environ.get("VPM_REPO") or os.path.join(HERE, "..", ".."))
 from post import results  # noqa: E402
 
 TITLE = "NACA 0021 with a passing vortex, seeded onto particles (incompressible)"
@@ -82,4 +83,26 @@ def notes():
 
 
 def view(v):
-    return (3.3, 5.3, -1.1, 0.2)
+    """2 c × 1.3 c around the vortex (vortex()) at the variant's time: each variant is drawn
+    at the time of its largest peak in the measurement window x in [3.8, 4.8]."""
+    xmin, xmax, _, _ = vortex(v, v["time"] or 0.0)
+    x = 0.5 * (xmin + xmax)
+    return (x - 1.0, x + 1.0, -1.1, 0.2)
+
+
+def vortex(v, t):
+    """Where the vortex is at time t: 1.2 c wide around x = x0 + U t (x0 from the run's
+    vortex.json, -0.6 without one; it moves at about U = 1), below y = -0.25, clear of the
+    airfoil's surface vorticity and wake (y > -0.2)."""
+    x0 = -0.6
+    path = os.path.join(v["case_dir"] or "", "vortex.json")
+    if os.path.isfile(path):
+        with open(path) as f:
+            x0 = float(json.load(f)["x0"])
+    x = x0 + t
+    return (x - 0.6, x + 0.6, -1.2, -0.25)
+
+
+# The animation: from the vortex's start, under the airfoil, past the seeding line (x = 1.3)
+# to the measurement window
+ANIMATION_VIEW = (-1.0, 5.2, -1.1, 0.5)
