@@ -4,8 +4,9 @@ One place for what every case script, the report and the tests read from an Open
 case: the time directories, a field's internal values and a patch's values, dictionary
 entries, the mesh's cell count, patches, owner list and points, and the fields the cases'
 setupFields write (an initial internalField, an inlet's boundaryData). foamlib parses
-Debian's OpenFOAM v1912 ASCII (and binary) files, `uniform` and `nonuniform List<...>`
-values, boundary fields and headerless lists alike; values come back as numpy arrays.
+the ASCII files Debian's OpenFOAM v1912 writes (`uniform` and `nonuniform List<...>`
+values, boundary fields, headerless lists; tests/test_post.py), and binary ones too;
+values come back as numpy arrays.
 
 Values written are rounded to a number of significant digits first (10 for initial
 fields, 12 for boundary data): that is what the cases' hand-written writer printed, so

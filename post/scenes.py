@@ -140,15 +140,9 @@ def _load_module(scene, path):
     spec = importlib.util.spec_from_file_location(modname, path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[modname] = mod
-    # the scene's own helpers (e.g. scene.py) import relative to its folder
-    sys.path.insert(0, scene.dir)
-    try:
-        spec.loader.exec_module(mod)
-    finally:
-        try:
-            sys.path.remove(scene.dir)
-        except ValueError:
-            pass
+    # (a scene's shared code is in post/, which the module imports; no scene folder goes
+    # on sys.path)
+    spec.loader.exec_module(mod)
     return mod
 
 
@@ -168,25 +162,18 @@ def _from_module(scene, path):
     scene.vortex = getattr(mod, "vortex", None)
     scene.animation_view = getattr(mod, "ANIMATION_VIEW", None)
     scene.pick = getattr(mod, "pictures", None)
-    sys.path.insert(0, scene.dir)
     try:
-        try:
-            raw = mod.variants()
-        except NoResults as e:
+        raw = mod.variants()
+    except NoResults as e:
+        scene.status, scene.message = "no-results", str(e)
+        return
+    except Exception as e:  # the module's own NoResults (it may not import ours)
+        if type(e).__name__ == "NoResults":
             scene.status, scene.message = "no-results", str(e)
             return
-        except Exception as e:  # the module's own NoResults (it may not import ours)
-            if type(e).__name__ == "NoResults":
-                scene.status, scene.message = "no-results", str(e)
-                return
-            raise
-        if hasattr(mod, "notes"):
-            scene.notes = list(mod.notes())
-    finally:
-        try:
-            sys.path.remove(scene.dir)
-        except ValueError:
-            pass
+        raise
+    if hasattr(mod, "notes"):
+        scene.notes = list(mod.notes())
     scene.variants = _normalise(scene, raw or [])
     if not scene.variants:
         scene.status, scene.message = "no-results", "its report.py lists no variants yet"
