@@ -164,7 +164,7 @@ class ParticleDip(unittest.TestCase):
             tend = max(float(r["t"]) for r in res)
             last = [r for r in res if float(r["t"]) == tend][0]
             run_dir = os.path.join(case, "runs", "vpm-h0.1")
-            name = max((d for d in os.listdir(run_dir) if d.replace(".", "").isdigit()), key=float)
+            name = ofcase.time_dirs(run_dir)[-1]
             parts = ofcase.particles.at(run_dir, name)
             P = list(zip(parts["x"].tolist(), parts["gamma"].tolist(),
                          parts.get("h_dip", 0.0 * parts["x"]).tolist()))

@@ -119,9 +119,8 @@ class BadInput(unittest.TestCase):
         ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--end-time", "0.1", "--no-analyse",
                    log="Allrun", timeout=300)
         run = os.path.join(case, "runs", "stock-h0.1")
-        for name in os.listdir(run):
-            if name not in ("0", "constant", "system") and name[0].isdigit():
-                ofcase.shutil.rmtree(os.path.join(run, name))
+        for name in ofcase.time_dirs(run, include_zero=False):
+            ofcase.shutil.rmtree(os.path.join(run, name))
         return run
 
     def run_fails(self, run, *expected):
@@ -129,7 +128,7 @@ class BadInput(unittest.TestCase):
             ofcase.run(run, "vpmPisoFoam", timeout=120)
         for text in expected:
             self.assertIn(text, str(cm.exception))
-        written = [d for d in os.listdir(run) if d[0].isdigit() and d != "0"]
+        written = ofcase.time_dirs(run, include_zero=False)
         self.assertEqual(written, [], "no time directory may be written by a failed start")
 
     def test_unknown_key_and_unsupported_condition(self):
