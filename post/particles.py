@@ -107,7 +107,9 @@ def write_series(run):
     """Write the particles of every time directory of `run` that has them as
     <run>/vpmParticles/vpmParticles_<time>.vtu (vertices with point data gamma, sigma and
     h_dip when present) and the index <run>/vpmParticles.vtu.series, which ParaView reads as
-    one time series. Returns the index's path, or None when the run wrote no particles."""
+    one time series. A time without particles gives a .vtu of no points (VTK, so ParaView,
+    reads it; meshio's own reader does not). Returns the index's path, or None when the run
+    wrote no particle file."""
     import meshio
 
     series = []
