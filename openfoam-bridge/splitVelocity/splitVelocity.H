@@ -37,8 +37,15 @@ Description
     stock one.
 
 SourceFiles
-    splitVelocity.C
-    splitVelocityOptions.C
+    splitVelocity.C           the library, construction and destruction
+    splitVelocityParticles.C  the particle sets, the sampler and u^, phi^
+    splitVelocityFields.C     the fields' boundary conditions
+    splitVelocityForces.C     the face forces, cellForce and reconstructFlux
+    splitVelocityEnergy.C     compressible: the energy source and the enthalpy dip
+    splitVelocitySeeding.C    seeding
+    splitVelocityReport.C     writing, health checks and the report
+    splitVelocityOptions.C    the case's fvOptions
+    vpmDip.C                  the vpmDip interpolation scheme (vpmRhoPimpleFoam)
 
 \*---------------------------------------------------------------------------*/
 

@@ -1,0 +1,352 @@
+/*---------------------------------------------------------------------------*\
+    splitVelocity: the momentum source as face forces. The line integrals of the
+    particles' source along the face segments turned into face forces (the analogue
+    of snGrad(p)|S_f|), their share of phiHbyA, and the two cell-centred fits of a
+    face force or flux: cellForce and reconstructFlux.
+\*---------------------------------------------------------------------------*/
+
+#include "splitVelocity.H"
+#include "extrapolatedCalculatedFvPatchField.H"
+#include <vector>
+
+// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
+
+namespace
+{
+
+//- Invert each cell's least-squares matrix in place. The mesh's empty directions (z
+//  of a one-cell-thick mesh) have no faces in the sums: a unit diagonal there makes the
+//  matrix invertible and leaves the result's component along them zero
+void invertInPlane(Foam::symmTensorField& M, const Foam::fvMesh& mesh)
+{
+    const Foam::Vector<Foam::label>& solD = mesh.solutionD();
+    Foam::symmTensor emptyDiag(Foam::Zero);
+    emptyDiag.xx() = solD.x() < 0 ? 1 : 0;
+    emptyDiag.yy() = solD.y() < 0 ? 1 : 0;
+    emptyDiag.zz() = solD.z() < 0 ? 1 : 0;
+    forAll(M, celli)
+    {
+        M[celli] = Foam::inv(M[celli] + emptyDiag);
+    }
+}
+
+} // End anonymous namespace
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::splitVelocity::faceSources()
+{
+    const volVectorField& Ut = *UtildePtr_;
+    const label nSeg = segmentFace_.size();
+    std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    for (label s = 0; s < nSeg; ++s)
+    {
+        const label patchi = segmentPatch_[s];
+        const label facei = segmentFace_[s];
+        vector Ua, Ub;
+        if (patchi < 0)
+        {
+            Ua = Ut[own[facei]];
+            Ub = Ut[nei[facei]];
+        }
+        else
+        {
+            Ua = Ut[mesh_.boundary()[patchi].faceCells()[facei]];
+            Ub = Ut.boundaryField()[patchi][facei];
+        }
+        ua[s] = Ua.x();
+        va[s] = Ua.y();
+        ub[s] = Ub.x();
+        vb[s] = Ub.y();
+    }
+    std::vector<double> laplacianIntegral(rho_ && laplacian_ ? nSeg : 0);
+    if (rho_)
+    {
+        // The inviscid acceleration and Lap(u^) apart: rho and mu_eff vary
+        check
+        (
+            vpm_segment_set_acceleration
+            (
+                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
+                lineIntegral.data(), laplacian_ ? laplacianIntegral.data() : nullptr
+            ),
+            "face sources"
+        );
+    }
+    else
+    {
+        check
+        (
+            vpm_segment_set_sources
+            (
+                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
+                lineIntegral.data()
+            ),
+            "face sources"
+        );
+    }
+    if (cellAcceleration_)
+    {
+        const label nCells = mesh_.nCells();
+        std::vector<double> uc(nCells), vc(nCells), ax(nCells), ay(nCells);
+        forAll(Ut, celli)
+        {
+            uc[celli] = Ut[celli].x();
+            vc[celli] = Ut[celli].y();
+        }
+        check
+        (
+            vpm_point_set_acceleration
+            (
+                vpm_, cellSet_, nCells, uc.data(), vc.data(), ax.data(), ay.data()
+            ),
+            "cell acceleration"
+        );
+        volVectorField::Internal& a = *accelerationPtr_;
+        forAll(a, celli)
+        {
+            a[celli] = vector(ax[celli], ay[celli], 0);
+        }
+    }
+
+    // Face force = (integral of f along the segment) x deltaCoeff x |S_f|: what
+    // snGrad(p)|S_f| is for p, with the coefficients the pressure Laplacian uses
+    toFaces(lineIntegral, *faceForcePtr_);
+    if (faceLaplacianPtr_.valid())
+    {
+        toFaces(laplacianIntegral, *faceLaplacianPtr_);
+    }
+}
+
+
+void Foam::splitVelocity::toFaces
+(
+    const std::vector<double>& lineIntegral,
+    surfaceScalarField& faceValue
+) const
+{
+    faceValue = dimensionedScalar(faceValue.dimensions(), Zero);
+    const surfaceScalarField& magSf = mesh_.magSf();
+    const surfaceScalarField& nonOrthDeltaCoeffs = mesh_.nonOrthDeltaCoeffs();
+    forAll(segmentFace_, s)
+    {
+        const label patchi = segmentPatch_[s];
+        const label facei = segmentFace_[s];
+        if (patchi < 0)
+        {
+            faceValue[facei] =
+                lineIntegral[s]*nonOrthDeltaCoeffs[facei]*magSf[facei];
+        }
+        else
+        {
+            const fvPatch& fp = mesh_.boundary()[patchi];
+            faceValue.boundaryFieldRef()[patchi][facei] =
+                lineIntegral[s]*fp.deltaCoeffs()[facei]*fp.magSf()[facei];
+        }
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::splitVelocity::updateSources()
+{
+    if (!active())
+    {
+        return;
+    }
+    clockTime clock;
+    faceSources();
+    const scalar t = clock.elapsedTime();
+    phaseTime_[2] += t;
+    stepLibraryTime_ += t;
+    totalLibraryTime_ += t;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField>
+Foam::splitVelocity::phiForce(const volScalarField& rAU) const
+{
+    return fvc::interpolate(rAU)*faceForce();
+}
+
+
+Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
+(
+    const surfaceScalarField& rhof,
+    const volScalarField& muEff
+) const
+{
+    if (!faceLaplacianPtr_.valid())
+    {
+        return rhof*faceForce();
+    }
+    return rhof*faceForce() + fvc::interpolate(muEff)*faceLaplacianPtr_();
+}
+
+
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
+(
+    const surfaceScalarField& faceForce
+) const
+{
+    // Face force F_f = I_f |S_f| / (n.d) with I_f the line integral of the force along
+    // d (toFaces); each cell takes the A minimising sum_f |S_f|/|d|^2 (A.d - I_f)^2 over
+    // its segments. With d = |d| n this is reconstruct's sum S S/|S| and sum S F/|S|;
+    // at the BVI's H-grid leading edge (non-orthogonality 79 deg, three of a cell's
+    // four normals along x) reconstruct amplified the face force 1e4-fold across them
+    // (1.4e7 N/m3 against rho a = 900; cases/bvi-naca0012/README.md), the segments
+    // span both directions. Faces without a segment (walls, fixed-velocity inlets) say
+    // nothing about A, where reconstruct read them as a zero normal force.
+    const vectorField& C = mesh_.C().primitiveField();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    // The fit's matrix sum_f |S_f| d d/|d|^2 depends on the (static) mesh only: built and
+    // inverted at the first call
+    const bool first = !cellForceInverse_.valid();
+    if (first)
+    {
+        cellForceInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
+    }
+    symmTensorField& Minv = *cellForceInverse_;
+    vectorField b(mesh_.nCells(), Zero);
+    forAll(nei, facei)
+    {
+        const vector d = C[nei[facei]] - C[own[facei]];
+        const scalar wI =
+            faceForce[facei]/mesh_.nonOrthDeltaCoeffs()[facei]/magSqr(d);
+        if (first)
+        {
+            const symmTensor wdd = mesh_.magSf()[facei]*sqr(d)/magSqr(d);
+            Minv[own[facei]] += wdd;
+            Minv[nei[facei]] += wdd;
+        }
+        b[own[facei]] += wI*d;
+        b[nei[facei]] += wI*d;
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (fp.coupled() || !p_.boundaryField()[patchi].fixesValue())
+        {
+            continue;
+        }
+        const labelUList& fc = fp.faceCells();
+        const scalarField& Fp = faceForce.boundaryField()[patchi];
+        forAll(fc, i)
+        {
+            const vector d = fp.Cf()[i] - C[fc[i]];
+            if (first)
+            {
+                Minv[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
+            }
+            b[fc[i]] += Fp[i]/fp.deltaCoeffs()[i]/magSqr(d)*d;
+        }
+    }
+    if (first)
+    {
+        invertInPlane(Minv, mesh_);
+    }
+
+    tmp<volVectorField> tF
+    (
+        new volVectorField
+        (
+            IOobject("vpmCellForce", mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensionedVector(faceForce.dimensions()/dimArea, Zero)
+        )
+    );
+    tF.ref().primitiveFieldRef() = Minv & b;
+
+    if (debug && mesh_.time().writeTime())
+    {
+        tF().write();
+        volVectorField reconstructed(reconstructFlux(faceForce));
+        reconstructed.rename("vpmCellForceReconstruct");
+        reconstructed.write();
+        if (rho_ && accelerationPtr_.valid())
+        {
+            volVectorField rhoA
+            (
+                IOobject("vpmCellRhoA", mesh_.time().timeName(), mesh_),
+                mesh_,
+                dimensionedVector(faceForce.dimensions()/dimArea, Zero)
+            );
+            rhoA.primitiveFieldRef() = rho_->primitiveField()*accelerationPtr_().field();
+            rhoA.write();
+        }
+    }
+    return tF;
+}
+
+
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::reconstructFlux
+(
+    const surfaceScalarField& flux
+) const
+{
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    const surfaceVectorField& Sf = mesh_.Sf();
+    const surfaceScalarField& magSf = mesh_.magSf();
+    const bool first = !reconstructInverse_.valid();
+    if (first)
+    {
+        reconstructInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
+    }
+    symmTensorField& Minv = *reconstructInverse_;
+    vectorField b(mesh_.nCells(), Zero);
+    forAll(nei, facei)
+    {
+        const vector w = Sf[facei]/magSf[facei];
+        if (first)
+        {
+            const symmTensor SS = sqr(Sf[facei])/magSf[facei];
+            Minv[own[facei]] += SS;
+            Minv[nei[facei]] += SS;
+        }
+        b[own[facei]] += w*flux[facei];
+        b[nei[facei]] += w*flux[facei];
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        // Empty patches have no faces here
+        const labelUList& fc = mesh_.boundary()[patchi].faceCells();
+        const vectorField& Sp = Sf.boundaryField()[patchi];
+        const scalarField& magSp = magSf.boundaryField()[patchi];
+        const scalarField& fp = flux.boundaryField()[patchi];
+        forAll(fp, i)
+        {
+            if (first)
+            {
+                Minv[fc[i]] += sqr(Sp[i])/magSp[i];
+            }
+            b[fc[i]] += Sp[i]/magSp[i]*fp[i];
+        }
+    }
+    if (first)
+    {
+        invertInPlane(Minv, mesh_);
+    }
+
+    tmp<volVectorField> tU
+    (
+        new volVectorField
+        (
+            IOobject("reconstruct(" + flux.name() + ')', mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensioned<vector>(flux.dimensions()/dimArea, Zero),
+            extrapolatedCalculatedFvPatchField<vector>::typeName
+        )
+    );
+    tU.ref().primitiveFieldRef() = Minv & b;
+    tU.ref().correctBoundaryConditions();
+    return tU;
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,289 @@
+/*---------------------------------------------------------------------------*\
+    splitVelocity: the particle field on the mesh. The library's point and segment
+    sets, the particles' advance with u~ sampled at each particle (the sampler), and
+    u^, phi^ (and the face sources' particle part) evaluated from them.
+\*---------------------------------------------------------------------------*/
+
+#include "splitVelocity.H"
+#include "interpolationCellPoint.H"
+#include <vector>
+
+// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
+
+namespace
+{
+
+//- What the particle sampler needs: u~ interpolated from the cell centres and the mesh
+//  points (volPointInterpolation), continuous across the faces, and the mid-plane z of
+//  the 2D mesh
+struct meshSampler
+{
+    const Foam::meshSearch& search;
+    const Foam::interpolationCellPoint<Foam::vector>& Utilde;
+    Foam::scalar z;
+    //- Time spent sampling [s]
+    mutable double seconds;
+};
+
+//- vpm_sampler: u~ at the points, inside = 0 where no cell holds the point
+extern "C" int sampleUtilde
+(
+    void* ctx,
+    size_t n,
+    const double* x,
+    const double* y,
+    double* u,
+    double* v,
+    unsigned char* inside
+)
+{
+    const meshSampler& s = *static_cast<const meshSampler*>(ctx);
+    Foam::clockTime clock;
+    Foam::label seed = -1;
+    for (size_t k = 0; k < n; ++k)
+    {
+        const Foam::point pt(x[k], y[k], s.z);
+        // Particles come in lattice order, so a walk from the previous particle's cell
+        // is short; the octree answers the first point and points outside the mesh
+        Foam::label celli = seed < 0 ? -1 : s.search.findCell(pt, seed, false);
+        if (celli < 0)
+        {
+            celli = s.search.findCell(pt, -1, true);
+        }
+        seed = celli < 0 ? seed : celli;
+        if (celli < 0)
+        {
+            u[k] = v[k] = 0;
+            inside[k] = 0;
+            continue;
+        }
+        const Foam::vector Ut = s.Utilde.interpolate(pt, celli);
+        u[k] = Ut.x();
+        v[k] = Ut.y();
+        inside[k] = 1;
+    }
+    s.seconds += clock.elapsedTime();
+    return 0;
+}
+
+} // End anonymous namespace
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::splitVelocity::createSets()
+{
+    std::vector<double> x, y;
+
+    // Cell centres, then face centres: internal, then each patch in order (one set, so
+    // one FMM tree)
+    pointField centres(mesh_.C().primitiveField());
+    centres.append(mesh_.Cf().primitiveField());
+    forAll(mesh_.boundary(), patchi)
+    {
+        centres.append(mesh_.Cf().boundaryField()[patchi]);
+    }
+    xy(centres, x, y);
+    check
+    (
+        vpm_point_set_create(vpm_, x.size(), x.data(), y.data(), 0, &centreSet_),
+        "cell and face centres"
+    );
+
+    // Compressible: cell centres again, with grad u^ for the energy source's u~.s_m(u^)
+    // (and cellForce's debug check)
+    if (cellAcceleration_)
+    {
+        xy(mesh_.C().primitiveField(), x, y);
+        check
+        (
+            vpm_point_set_create
+            (
+                vpm_, x.size(), x.data(), y.data(), VPM_WANT_GRADIENT, &cellSet_
+            ),
+            "cell centres with the gradient"
+        );
+    }
+
+    // Segments owner -> neighbour of internal faces, and owner -> face centre on
+    // fixed-pressure patches (elsewhere the velocity condition fixes the flux)
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    const volVectorField& C = mesh_.C();
+    DynamicList<point> a, b;
+    DynamicList<label> segPatch, segFace;
+    forAll(nei, facei)
+    {
+        a.append(C[own[facei]]);
+        b.append(C[nei[facei]]);
+        segPatch.append(-1);
+        segFace.append(facei);
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (fp.coupled())
+        {
+            FatalErrorInFunction
+                << "patch " << fp.name() << ": coupled patches (cyclic, processor)"
+                << " are not supported by the split-velocity method yet"
+                << exit(FatalError);
+        }
+        if (!p_.boundaryField()[patchi].fixesValue())
+        {
+            continue;
+        }
+        const labelUList& fc = fp.faceCells();
+        forAll(fc, i)
+        {
+            a.append(C[fc[i]]);
+            b.append(fp.Cf()[i]);
+            segPatch.append(patchi);
+            segFace.append(i);
+        }
+    }
+    segmentPatch_.transfer(segPatch);
+    segmentFace_.transfer(segFace);
+    std::vector<double> bx, by;
+    xy(a, x, y);
+    xy(b, bx, by);
+    check
+    (
+        vpm_segment_set_create
+        (
+            vpm_, x.size(), x.data(), y.data(), bx.data(), by.data(), &segmentSet_
+        ),
+        "face segments"
+    );
+}
+
+
+void Foam::splitVelocity::evaluate(scalar t, bool withSource)
+{
+    volVectorField& Uhat = *UhatPtr_;
+    surfaceScalarField& phiHat = *phiHatPtr_;
+
+    clockTime clock;
+
+    // u^ at cell centres, then at face centres (phi^ and the boundary values of u^)
+    check(vpm_point_set_update(vpm_, centreSet_, t), "cell and face centres");
+    label nPoints = mesh_.nCells() + mesh_.nInternalFaces();
+    forAll(mesh_.boundary(), patchi)
+    {
+        // Empty patches have no face values
+        nPoints += mesh_.Cf().boundaryField()[patchi].size();
+    }
+    std::vector<double> u(nPoints), v(nPoints);
+    check(vpm_point_set_velocity(vpm_, centreSet_, u.size(), u.data(), v.data()), "u^");
+    phaseTime_[1] = clock.timeIncrement();
+    forAll(Uhat, celli)
+    {
+        Uhat[celli] = vector(u[celli], v[celli], 0);
+    }
+
+    const surfaceVectorField& Sf = mesh_.Sf();
+    label k = mesh_.nCells();
+    forAll(phiHat, facei)
+    {
+        phiHat[facei] = u[k]*Sf[facei].x() + v[k]*Sf[facei].y();
+        ++k;
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        fvsPatchScalarField& phip = phiHat.boundaryFieldRef()[patchi];
+        fvPatchVectorField& Up = Uhat.boundaryFieldRef()[patchi];
+        const vectorField& Sp = Sf.boundaryField()[patchi];
+        vectorField values(Sp.size());
+        forAll(Sp, i)
+        {
+            values[i] = vector(u[k], v[k], 0);
+            ++k;
+        }
+        phip = values & Sp;
+        Up == values;
+    }
+
+    if (!withSource)
+    {
+        return;
+    }
+
+    // The particle field along every face segment (and, compressible, at cell centres
+    // with its gradient); the source then takes u~ from t^n
+    clock.timeIncrement();
+    check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
+    if (cellAcceleration_)
+    {
+        check(vpm_point_set_update(vpm_, cellSet_, t), "cell centres with the gradient");
+    }
+    faceSources();
+    phaseTime_[2] = clock.timeIncrement();
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::splitVelocity::correct()
+{
+    if (!active())
+    {
+        return;
+    }
+    clockTime clock;
+    const Time& runTime = mesh_.time();
+    const scalar dt = runTime.deltaTValue();
+    const scalar t0 = runTime.value() - dt;
+
+    // Particles move with u^_p + u~^n (Eq. 7)
+    {
+        // Compressible: the particles take u~ from the mass flux that carries the mesh's
+        // density, reconstruct(phi~/rho_f), not the cell-centred u~. On a core one or two
+        // cells wide the two differ by a radial pattern (the cell-centred u~ converged at
+        // 1% of the core's rotation rate), which shrank the particle core by 10% over 50
+        // core radii (docs/coupling.md, "Which u~ moves the particles")
+        tmp<volVectorField> tUtParticles(*UtildePtr_);
+        if (rho_)
+        {
+            tUtParticles = tmp<volVectorField>
+            (
+                new volVectorField("UtildeParticles", *UtildePtr_)
+            );
+            tUtParticles.ref().primitiveFieldRef() = reconstructFlux
+            (
+                *phiTildePtr_/fvc::interpolate(*rho_)
+            )().primitiveField();
+        }
+        // Interpolated through the mesh points, not reconstructed linearly in each cell
+        // (cell value plus gradient): that jumps at every face, and a core a cell or two
+        // wide samples the jumps as a spurious strain. Continuous interpolation took the
+        // L2 after 50 core radii from 0.062 to 0.049 (compressible vortex), 0.021 to
+        // 0.014 (convected vortex) and the BVI lift error from 0.0235 to 0.0211
+        // (docs/coupling.md, "Time levels")
+        const interpolationCellPoint<vector> UtAtPoints(tUtParticles());
+        meshSampler sampler
+        {
+            search_(),
+            UtAtPoints,
+            average(mesh_.C().primitiveField()).z(),
+            0
+        };
+        check(vpm_advance(vpm_, t0, dt, sampleUtilde, &sampler), "advance");
+        phaseTime_[3] = sampler.seconds;
+    }
+    phaseTime_[0] = clock.elapsedTime();
+    cellDipPtr_.clear();
+    faceDipPtr_.clear();
+
+    // u^, phi^ and the source at t^(n+1), with u~ of t^n in the source
+    evaluate(runTime.value(), true);
+
+    // The total velocity's boundary values at t^(n+1)
+    U_.correctBoundaryConditions();
+    constrainUtilde();
+
+    stepLibraryTime_ = clock.elapsedTime();
+    totalLibraryTime_ += stepLibraryTime_;
+}
+
+
+// ************************************************************************* //

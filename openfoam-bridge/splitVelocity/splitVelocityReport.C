@@ -1,0 +1,164 @@
+/*---------------------------------------------------------------------------*\
+    splitVelocity: what a run writes and says. The fields and the particle files
+    (the restart) at write times, the per-step health check of the fields, and the
+    per-step report.
+\*---------------------------------------------------------------------------*/
+
+#include "splitVelocity.H"
+#include <cmath>
+#include <vector>
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::splitVelocity::checkField
+(
+    const word& name,
+    const scalarField& magnitude,
+    const scalar bound
+) const
+{
+    forAll(magnitude, celli)
+    {
+        const scalar m = magnitude[celli];
+        if (std::isfinite(m) && m <= bound)
+        {
+            continue;
+        }
+        const Time& runTime = mesh_.time();
+        FatalErrorInFunction
+            << "time " << runTime.timeName() << " (step " << runTime.timeIndex() << "): "
+            << name << " in cell " << celli << " at " << mesh_.C()[celli] << " is "
+            << (std::isfinite(m) ? "beyond the blow-up bound" : "not finite")
+            << " (|" << name << "| = " << m << ", bound " << bound << ", "
+            << healthBoundFactor_ << " x the largest at the start). "
+            << "The fields of this step are not written; last good time written: "
+            << (lastWrite_.empty() ? word("none (only the start)") : lastWrite_)
+            << exit(FatalError);
+    }
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::vorticity() const
+{
+    tmp<volVectorField> tw(new volVectorField("vorticity", fvc::curl(*UtildePtr_)));
+    std::vector<double> x, y;
+    xy(mesh_.C().primitiveField(), x, y);
+    std::vector<double> u(x.size()), v(x.size()), omega(x.size());
+    check
+    (
+        vpm_induce
+        (
+            vpm_, x.size(), x.data(), y.data(), u.data(), v.data(),
+            nullptr, omega.data(), nullptr, nullptr
+        ),
+        "cell vorticity"
+    );
+    volVectorField& w = tw.ref();
+    forAll(w, celli)
+    {
+        w[celli].z() += omega[celli];
+    }
+    return tw;
+}
+
+
+void Foam::splitVelocity::write()
+{
+    if (!active() || !mesh_.time().writeTime())
+    {
+        return;
+    }
+    lastWrite_ = mesh_.time().timeName();
+    // (Utilde and phiTilde are written by runTime.write(), with their old times)
+    UhatPtr_().write();
+    tmp<volVectorField> w(vorticity());
+    w().write();
+    volVectorField wHat("vorticityHat", w() - fvc::curl(*UtildePtr_));
+    wHat.write();
+
+    char counts[512];
+    check(vpm_counters(vpm_, counts, sizeof(counts)), "counters");
+    Info<< "splitVelocity: evaluated since the start: " << counts << endl;
+    if (!particleOutput_)
+    {
+        return;
+    }
+    const fileName dir(mesh_.time().timePath()/"uniform");
+    mkDir(dir);
+    check
+    (
+        vpm_write_particles(vpm_, (dir/"vpmParticles.csv").c_str()),
+        "write particles"
+    );
+    check(vpm_write_state(vpm_, (dir/"vpmState.toml").c_str()), "write state");
+}
+
+
+void Foam::splitVelocity::checkHealth() const
+{
+    // The first bad step stops the run, naming the field, the cell and where; nothing of
+    // it is written (the solver writes after report())
+    checkField("U", mag(U_.primitiveField())(), healthBoundFactor_*UScale_);
+    checkField("Utilde", mag(UtildePtr_().primitiveField())(), healthBoundFactor_*UScale_);
+    const scalarField dp(mag(p_.primitiveField() - pRef_));
+    checkField("p", dp, healthBoundFactor_*max(pScale_, VSMALL));
+    if (rho_)
+    {
+        checkField("rho", mag(rho_->primitiveField())(), healthBoundFactor_*rhoScale_);
+    }
+}
+
+
+void Foam::splitVelocity::report() const
+{
+    if (!active())
+    {
+        return;
+    }
+    checkHealth();
+    size_t n = 0, removed = 0, remeshes = 0;
+    check(vpm_particle_count(vpm_, &n), "particle count");
+    check(vpm_removed_count(vpm_, &removed), "removed count");
+    check(vpm_remesh_count(vpm_, &remeshes), "remesh count");
+    // Invariants: circulation (particles, mesh curl u~, total), kinetic energy
+    // 1/2 sum |u|^2 V (times rho compressible), per unit depth
+    const scalar depth = mesh_.bounds().span().z();
+    double gammaParticles = 0;
+    check(vpm_circulation(vpm_, &gammaParticles), "circulation");
+    const scalar gammaMesh =
+        gSum(fvc::curl(*UtildePtr_)().primitiveField().component(vector::Z)*mesh_.V().field())
+       /depth;
+    const scalarField ke(0.5*magSqr(U_.primitiveField())*mesh_.V().field());
+    const scalar kinetic = (rho_ ? gSum(rho_->primitiveField()*ke) : gSum(ke))/depth;
+    Info<< "splitVelocity: invariants: circulation particles " << gammaParticles
+        << " + mesh " << gammaMesh << " = " << gammaParticles + gammaMesh
+        << " m2/s, kinetic energy " << kinetic
+        << (rho_ ? " J/m" : " m4/s2") << ", particles " << label(n) << endl;
+    Info<< "splitVelocity: particles = " << label(n)
+        << " (removed " << label(removed) << ", remeshes " << label(remeshes) << ")"
+        << ", max|Uhat| = " << gMax(mag(UhatPtr_().primitiveField()))
+        << ", library time = " << stepLibraryTime_ << " s"
+        << " (advance " << phaseTime_[0] << " of which sampling " << phaseTime_[3]
+        << ", cells+faces " << phaseTime_[1]
+        << ", face sources " << phaseTime_[2] << "; total " << totalLibraryTime_ << " s)"
+        << nl << "    active: " << components_.c_str() << endl;
+    if (seeding_)
+    {
+        size_t attempts = 0, last = 0, total = 0;
+        double gamma = 0;
+        check(vpm_seeding_counts(vpm_, &attempts, &last, &total, &gamma), "seeding counts");
+        Info<< "splitVelocity: seeded = " << seededNow_ << " (attempts "
+            << label(attempts) << ", total " << label(total) << ", Gamma seeded "
+            << gamma << " m2/s, " << seedTime_ << " s)";
+        if (seededNow_ > 0)
+        {
+            Info<< "; after the transfer max|Utilde + Uhat - U|/max|U| = " << transferError_;
+        }
+        Info<< endl;
+    }
+}
+
+
+// ************************************************************************* //

@@ -1,0 +1,148 @@
+/*---------------------------------------------------------------------------*\
+    splitVelocity: seeding (Eqs. 26-33). The seeding line and the cells it reads, the
+    mesh vorticity there, and the transfer of the new particles' velocity and flux
+    out of u~ and phi~.
+\*---------------------------------------------------------------------------*/
+
+#include "splitVelocity.H"
+#include "emptyFvPatch.H"
+#include <vector>
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::splitVelocity::createSeeding()
+{
+    // Cell sizes sqrt(V/depth) of the one-cell-thick 2D mesh: the library's test of
+    // whether the line lies in the mesh
+    const scalar depth = mesh_.bounds().span().z();
+    scalarField size(sqrt(mesh_.V().field()/depth));
+    std::vector<double> x, y;
+    xy(mesh_.C().primitiveField(), x, y);
+    size_t nBand = 0;
+    check
+    (
+        vpm_seeding_create(vpm_, x.size(), x.data(), y.data(), size.cdata(), &nBand),
+        "seeding line"
+    );
+    std::vector<size_t> band(nBand);
+    check(vpm_seeding_band(vpm_, nBand, band.data()), "seeding band");
+    seedBand_.setSize(nBand);
+    forAll(seedBand_, i)
+    {
+        seedBand_[i] = label(band[i]);
+    }
+    Info<< "splitVelocity: seeding line reads the vorticity of " << nBand
+        << " cells" << endl;
+}
+
+
+Foam::scalar Foam::splitVelocity::curlZ(const label celli) const
+{
+    // Gauss linear, as fvc::curl, on one cell: (1/V) sum_f S_f x u~_f
+    const volVectorField& Ut = *UtildePtr_;
+    const cell& faces = mesh_.cells()[celli];
+    const surfaceScalarField& w = mesh_.weights();
+    scalar sum = 0;
+    for (const label facei : faces)
+    {
+        vector Uf, Sf;
+        if (mesh_.isInternalFace(facei))
+        {
+            const label o = mesh_.owner()[facei], n = mesh_.neighbour()[facei];
+            Uf = w[facei]*Ut[o] + (1 - w[facei])*Ut[n];
+            Sf = mesh_.Sf()[facei]*(o == celli ? 1 : -1);
+        }
+        else
+        {
+            const label patchi = mesh_.boundaryMesh().whichPatch(facei);
+            const fvPatch& fp = mesh_.boundary()[patchi];
+            if (isA<emptyFvPatch>(fp))
+            {
+                continue;
+            }
+            const label i = facei - fp.start();
+            Uf = Ut.boundaryField()[patchi][i];
+            Sf = mesh_.Sf().boundaryField()[patchi][i];
+        }
+        sum += Sf.x()*Uf.y() - Sf.y()*Uf.x();
+    }
+    return sum/mesh_.V()[celli];
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::splitVelocity::seed()
+{
+    seededNow_ = 0;
+    seedTime_ = 0;
+    if (!active() || !seeding_)
+    {
+        return;
+    }
+    const Time& runTime = mesh_.time();
+    int due = 0;
+    check(vpm_seeding_due(vpm_, size_t(runTime.timeIndex()), &due), "seeding due");
+    if (!due)
+    {
+        return;
+    }
+    clockTime clock;
+
+    // The mesh's own vorticity, curl u~ (what the particles do not carry yet), at the
+    // cells next to the line
+    std::vector<double> omega(seedBand_.size());
+    forAll(seedBand_, i)
+    {
+        omega[i] = curlZ(seedBand_[i]);
+    }
+    size_t seeded = 0;
+    check
+    (
+        vpm_seed(vpm_, runTime.deltaTValue(), omega.size(), omega.data(), &seeded),
+        "seeding"
+    );
+    seededNow_ = label(seeded);
+    if (seeded > 0)
+    {
+        // Transfer: u^ and phi^ with the new particles; u~ and phi~ lose the difference,
+        // at every stored time level, so u = u~ + u^ and the total flux do not change
+        const vectorField UhatBefore(UhatPtr_().primitiveField());
+        const surfaceScalarField phiHatBefore("phiHatBefore", *phiHatPtr_);
+        evaluate(runTime.value(), false);
+        const vectorField dUhat(UhatPtr_().primitiveField() - UhatBefore);
+        surfaceScalarField dPhi("dPhiHat", *phiHatPtr_ - phiHatBefore);
+        if (rho_)
+        {
+            dPhi = fvc::interpolate(*rho_)*dPhi;
+        }
+
+        volVectorField& Ut = *UtildePtr_;
+        surfaceScalarField& phiT = *phiTildePtr_;
+        for (label level = 0; level <= Ut.nOldTimes(); ++level)
+        {
+            volVectorField& Ul = level == 0 ? Ut : (level == 1 ? Ut.oldTime() : Ut.oldTime().oldTime());
+            Ul.primitiveFieldRef() -= dUhat;
+        }
+        for (label level = 0; level <= phiT.nOldTimes(); ++level)
+        {
+            surfaceScalarField& phil =
+                level == 0 ? phiT : (level == 1 ? phiT.oldTime() : phiT.oldTime().oldTime());
+            phil -= dPhi;
+        }
+        constrainUtilde();
+        Ut.correctBoundaryConditions();
+        constrainFlux(phiT);
+
+        // The transfer's own check: u~ + u^ is still u
+        transferError_ =
+            gMax(mag(Ut.primitiveField() + UhatPtr_().primitiveField() - U_.primitiveField())())
+           /max(gMax(mag(U_.primitiveField())()), VSMALL);
+    }
+    seedTime_ = clock.elapsedTime();
+    stepLibraryTime_ += seedTime_;
+    totalLibraryTime_ += seedTime_;
+}
+
+
+// ************************************************************************* //
