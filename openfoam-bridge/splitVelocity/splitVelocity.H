@@ -200,6 +200,38 @@ class splitVelocity
 
     // Private Member Functions
 
+        // Construction, in the constructor's order
+
+            //- The library from the case's vpmProperties.toml, with the particles
+            //  written with the start time on a restart; false (the library freed,
+            //  the object inactive) if it neither has particles nor seeds any
+            bool createLibrary(const fileName& config);
+
+            //- Stop unless the run is serial and the mesh 2D in the x-y plane
+            void checkCase(const fileName& config) const;
+
+            //- The library's active components and description, to the log
+            void describe();
+
+            //- u~ (read on a restart from a time this solver wrote), u^, phi^ and
+            //  the face force
+            void createFields();
+
+            //- The components' switches, and the fields of those that are on
+            void readComponents();
+
+            //- The scales of the blow-up check (checkHealth) from the start
+            void setHealthScales();
+
+            //- The library's state written with the start time, if any
+            void readState();
+
+            //- u^ at the start, then u~ = u - u^ and phi~ unless they were read
+            void initialiseUtilde();
+
+            //- The seeding's relative threshold from the start's mesh vorticity
+            void seedingReference();
+
         //- Abort with the library's message if status is not VPM_OK
         void check(int status, const char* what) const;
 

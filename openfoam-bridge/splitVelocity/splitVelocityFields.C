@@ -11,6 +11,173 @@
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
+void Foam::splitVelocity::createFields()
+{
+    const Time& runTime = mesh_.time();
+
+    // A restart from a time this solver wrote reads Utilde and phiTilde (with their old
+    // times, Utilde_0 and phiTilde_0, which the backward scheme and ddtCorr need), so it
+    // reproduces the uninterrupted run; otherwise u~ = u - u^ (initialiseUtilde)
+    const wordList UtildeTypes(UtildePatchTypes());
+    IOobject UtildeIO
+    (
+        "Utilde",
+        runTime.timeName(),
+        mesh_,
+        IOobject::MUST_READ,
+        IOobject::AUTO_WRITE
+    );
+    restarted_ =
+        UtildeIO.typeHeaderOk<volVectorField>(true)
+     && IOobject
+        (
+            "phiTilde", runTime.timeName(), mesh_, IOobject::MUST_READ
+        ).typeHeaderOk<surfaceScalarField>(true);
+    if (restarted_)
+    {
+        UtildePtr_.reset(new volVectorField(UtildeIO, mesh_));
+    }
+    else
+    {
+        UtildeIO.readOpt() = IOobject::NO_READ;
+        UtildePtr_.reset
+        (
+            new volVectorField
+            (
+                UtildeIO,
+                mesh_,
+                dimensionedVector(U_.dimensions(), Zero),
+                UtildeTypes
+            )
+        );
+    }
+    UhatPtr_.reset
+    (
+        new volVectorField
+        (
+            IOobject("Uhat", runTime.timeName(), mesh_),
+            mesh_,
+            dimensionedVector(U_.dimensions(), Zero),
+            calculatedFvPatchVectorField::typeName
+        )
+    );
+    phiHatPtr_.reset
+    (
+        new surfaceScalarField
+        (
+            IOobject("phiHat", runTime.timeName(), mesh_),
+            mesh_,
+            dimensionedScalar(dimVolume/dimTime, Zero)
+        )
+    );
+    faceForcePtr_.reset
+    (
+        new surfaceScalarField
+        (
+            IOobject("faceForce", runTime.timeName(), mesh_),
+            mesh_,
+            dimensionedScalar(dimVolume/dimTime/dimTime, Zero)
+        )
+    );
+
+    // Fluxes and face forces change sign with the face orientation
+    phiHatPtr_->setOriented();
+    faceForcePtr_->setOriented();
+}
+
+
+void Foam::splitVelocity::readComponents()
+{
+    // Components ([sources], [output]): what is off is neither allocated nor evaluated
+    int on = 0;
+    check(vpm_wants(vpm_, "laplacian", &on), "components");
+    laplacian_ = on;
+    check(vpm_wants(vpm_, "energy", &on), "components");
+    energySource_ = on && rho_;
+    cellAcceleration_ = rho_ && (energySource_ || debug);
+    check(vpm_wants(vpm_, "particle_output", &on), "components");
+    particleOutput_ = on;
+    if (!particleOutput_)
+    {
+        Info<< "splitVelocity: particle output off: this run cannot be restarted"
+            << " with its particles" << endl;
+    }
+    const Time& runTime = mesh_.time();
+    if (rho_ && laplacian_)
+    {
+        faceLaplacianPtr_.reset
+        (
+            new surfaceScalarField
+            (
+                IOobject("faceLaplacian", runTime.timeName(), mesh_),
+                mesh_,
+                dimensionedScalar(dimVelocity, Zero)
+            )
+        );
+        faceLaplacianPtr_->setOriented();
+    }
+    if (cellAcceleration_)
+    {
+        accelerationPtr_.reset
+        (
+            new volVectorField::Internal
+            (
+                IOobject("vpmAcceleration", runTime.timeName(), mesh_),
+                mesh_,
+                dimensionedVector(dimAcceleration, Zero)
+            )
+        );
+    }
+}
+
+
+void Foam::splitVelocity::initialiseUtilde()
+{
+    // u^ at the start; u~ = u - u^ unless read (the source is first needed after the
+    // first advance)
+    const Time& runTime = mesh_.time();
+    evaluate(runTime.value(), false);
+    volVectorField& Ut = *UtildePtr_;
+    if (restarted_)
+    {
+        Info<< "splitVelocity: Utilde and phiTilde read from " << runTime.timeName()
+            << endl;
+        phiTildePtr_.reset
+        (
+            new surfaceScalarField
+            (
+                IOobject
+                (
+                    "phiTilde", runTime.timeName(), mesh_,
+                    IOobject::MUST_READ, IOobject::AUTO_WRITE
+                ),
+                mesh_
+            )
+        );
+        return;
+    }
+
+    Ut.primitiveFieldRef() = U_.primitiveField() - UhatPtr_().primitiveField();
+    constrainUtilde();
+    Ut.correctBoundaryConditions();
+
+    // phi~: the volume flux, or (compressible) the mass flux rho_f u~_f.S_f
+    phiTildePtr_.reset
+    (
+        new surfaceScalarField
+        (
+            IOobject
+            (
+                "phiTilde", runTime.timeName(), mesh_,
+                IOobject::NO_READ, IOobject::AUTO_WRITE
+            ),
+            rho_ ? fvc::interpolate(*rho_)*fvc::flux(Ut) : fvc::flux(Ut)
+        )
+    );
+    constrainFlux(*phiTildePtr_);
+}
+
+
 Foam::wordList Foam::splitVelocity::UtildePatchTypes()
 {
     const volVectorField::Boundary& Ub = U_.boundaryField();

@@ -10,6 +10,31 @@
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
+void Foam::splitVelocity::setHealthScales()
+{
+    // Scales for the blow-up check (checkHealth): the largest |u|, |p - p_mean| and rho
+    // at the start
+    UScale_ = max(gMax(mag(U_.primitiveField())()), SMALL);
+    pRef_ = gAverage(p_.primitiveField());
+    pScale_ = gMax(mag(p_.primitiveField() - pRef_)());
+    pScale_ = max(pScale_, 0.5*sqr(UScale_)*(rho_ ? gMax(rho_->primitiveField()) : 1.0));
+    rhoScale_ = rho_ ? gMax(rho_->primitiveField()) : 1.0;
+}
+
+
+void Foam::splitVelocity::readState()
+{
+    // The library's state written with the start time (beside its particles, read in
+    // createLibrary)
+    const Time& runTime = mesh_.time();
+    const fileName state(runTime.timePath()/"uniform"/"vpmState.toml");
+    if (isFile(state))
+    {
+        check(vpm_read_state(vpm_, state.c_str()), state.c_str());
+    }
+}
+
+
 void Foam::splitVelocity::checkField
 (
     const word& name,

@@ -70,6 +70,17 @@ Foam::scalar Foam::splitVelocity::curlZ(const label celli) const
 }
 
 
+void Foam::splitVelocity::seedingReference()
+{
+    // The relative threshold refers to the vortex peak on the mesh at the start
+    const scalar peak =
+        gMax(mag(fvc::curl(*UtildePtr_)().primitiveField().component(vector::Z))());
+    check(vpm_seeding_reference(vpm_, peak), "seeding reference");
+    Info<< "splitVelocity: seeding threshold relative to |curl Utilde|max = " << peak
+        << " 1/s at the start" << endl;
+}
+
+
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
 void Foam::splitVelocity::seed()
