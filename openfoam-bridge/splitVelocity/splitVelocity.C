@@ -200,7 +200,8 @@ Foam::splitVelocity::splitVelocity
     readComponents();
     search_.reset(new meshSearch(mesh_, polyMesh::FACE_PLANES));
     setHealthScales();
-    createSets();
+    createPointSets();
+    createSegmentSet();
     if (seeding_)
     {
         createSeeding();

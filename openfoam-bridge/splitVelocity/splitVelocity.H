@@ -238,6 +238,10 @@ class splitVelocity
         //- The seeding line and the cells it reads
         void createSeeding();
 
+        //- After seeding: u^ and phi^ with the new particles, the difference taken out
+        //  of u~ and phi~ at every stored time level
+        void transferSeeded();
+
         //- (curl u~).z of one cell, Gauss linear as fvc::curl [1/s]
         scalar curlZ(const label celli) const;
 
@@ -248,8 +252,13 @@ class splitVelocity
         //- Patch field types of u~ from those of u (FatalError for unsupported ones)
         wordList UtildePatchTypes();
 
-        //- Register the library's point and segment sets
-        void createSets();
+        //- Register the library's point sets: cell and face centres (and,
+        //  compressible, cell centres with the gradient)
+        void createPointSets();
+
+        //- Register the library's segment set: owner -> neighbour of internal faces,
+        //  owner -> face centre on fixed-pressure patches
+        void createSegmentSet();
 
         //- Evaluate u^, phi^ and (withSource) the face force at time t, with u~ from
         //  the previous level
@@ -258,6 +267,18 @@ class splitVelocity
         //- The face force (and, compressible, the face Laplacian and the cell
         //  acceleration) from the latest particle evaluation and the current u~
         void faceSources();
+
+        //- u~ (x and y) at the two ends of every segment
+        void segmentEndsUtilde
+        (
+            std::vector<double>& ua,
+            std::vector<double>& va,
+            std::vector<double>& ub,
+            std::vector<double>& vb
+        ) const;
+
+        //- Compressible: a at the cell centres, with the current u~
+        void evaluateCellAcceleration();
 
         //- Line integrals along the segments -> face values x deltaCoeff x |S_f|
         void toFaces
@@ -390,6 +411,17 @@ public:
         //  segment, do not count as a zero force); on sliver cells whose face normals
         //  are nearly parallel it stays bounded, where reconstruct does not
         tmp<volVectorField> cellForce(const surfaceScalarField& faceForce) const;
+
+        //- The inverse of cellForce's least-squares matrix (built at the first call)
+        const symmTensorField& cellForceInverse() const;
+
+        //- With the debug switch, at write times: cellForce's result, fvc::reconstruct
+        //  of the same face force and (compressible) rho a from the particles
+        void writeCellForceChecks
+        (
+            const volVectorField& cellF,
+            const surfaceScalarField& faceForce
+        ) const;
 
         //- fvc::reconstruct of a face flux (the vector whose normal components best fit
         //  flux/|S_f|), with the empty direction of a 2D mesh made invertible cell by

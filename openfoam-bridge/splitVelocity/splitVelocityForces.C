@@ -35,14 +35,18 @@ void invertInPlane(Foam::symmTensorField& M, const Foam::fvMesh& mesh)
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
-void Foam::splitVelocity::faceSources()
+void Foam::splitVelocity::segmentEndsUtilde
+(
+    std::vector<double>& ua,
+    std::vector<double>& va,
+    std::vector<double>& ub,
+    std::vector<double>& vb
+) const
 {
     const volVectorField& Ut = *UtildePtr_;
-    const label nSeg = segmentFace_.size();
-    std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
     const labelUList& own = mesh_.owner();
     const labelUList& nei = mesh_.neighbour();
-    for (label s = 0; s < nSeg; ++s)
+    forAll(segmentFace_, s)
     {
         const label patchi = segmentPatch_[s];
         const label facei = segmentFace_[s];
@@ -62,6 +66,40 @@ void Foam::splitVelocity::faceSources()
         ub[s] = Ub.x();
         vb[s] = Ub.y();
     }
+}
+
+
+void Foam::splitVelocity::evaluateCellAcceleration()
+{
+    const volVectorField& Ut = *UtildePtr_;
+    const label nCells = mesh_.nCells();
+    std::vector<double> uc(nCells), vc(nCells), ax(nCells), ay(nCells);
+    forAll(Ut, celli)
+    {
+        uc[celli] = Ut[celli].x();
+        vc[celli] = Ut[celli].y();
+    }
+    check
+    (
+        vpm_point_set_acceleration
+        (
+            vpm_, cellSet_, nCells, uc.data(), vc.data(), ax.data(), ay.data()
+        ),
+        "cell acceleration"
+    );
+    volVectorField::Internal& a = *accelerationPtr_;
+    forAll(a, celli)
+    {
+        a[celli] = vector(ax[celli], ay[celli], 0);
+    }
+}
+
+
+void Foam::splitVelocity::faceSources()
+{
+    const label nSeg = segmentFace_.size();
+    std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
+    segmentEndsUtilde(ua, va, ub, vb);
     std::vector<double> laplacianIntegral(rho_ && laplacian_ ? nSeg : 0);
     if (rho_)
     {
@@ -90,26 +128,7 @@ void Foam::splitVelocity::faceSources()
     }
     if (cellAcceleration_)
     {
-        const label nCells = mesh_.nCells();
-        std::vector<double> uc(nCells), vc(nCells), ax(nCells), ay(nCells);
-        forAll(Ut, celli)
-        {
-            uc[celli] = Ut[celli].x();
-            vc[celli] = Ut[celli].y();
-        }
-        check
-        (
-            vpm_point_set_acceleration
-            (
-                vpm_, cellSet_, nCells, uc.data(), vc.data(), ax.data(), ay.data()
-            ),
-            "cell acceleration"
-        );
-        volVectorField::Internal& a = *accelerationPtr_;
-        forAll(a, celli)
-        {
-            a[celli] = vector(ax[celli], ay[celli], 0);
-        }
+        evaluateCellAcceleration();
     }
 
     // Face force = (integral of f along the segment) x deltaCoeff x |S_f|: what
@@ -188,6 +207,69 @@ Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
 }
 
 
+const Foam::symmTensorField& Foam::splitVelocity::cellForceInverse() const
+{
+    // The fit's matrix sum_f |S_f| d d/|d|^2 depends on the (static) mesh only: built and
+    // inverted at the first call
+    if (cellForceInverse_.valid())
+    {
+        return *cellForceInverse_;
+    }
+    const vectorField& C = mesh_.C().primitiveField();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    cellForceInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
+    symmTensorField& M = *cellForceInverse_;
+    forAll(nei, facei)
+    {
+        const vector d = C[nei[facei]] - C[own[facei]];
+        const symmTensor wdd = mesh_.magSf()[facei]*sqr(d)/magSqr(d);
+        M[own[facei]] += wdd;
+        M[nei[facei]] += wdd;
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (fp.coupled() || !p_.boundaryField()[patchi].fixesValue())
+        {
+            continue;
+        }
+        const labelUList& fc = fp.faceCells();
+        forAll(fc, i)
+        {
+            const vector d = fp.Cf()[i] - C[fc[i]];
+            M[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
+        }
+    }
+    invertInPlane(M, mesh_);
+    return M;
+}
+
+
+void Foam::splitVelocity::writeCellForceChecks
+(
+    const volVectorField& cellF,
+    const surfaceScalarField& faceForce
+) const
+{
+    cellF.write();
+    volVectorField reconstructed(reconstructFlux(faceForce));
+    reconstructed.rename("vpmCellForceReconstruct");
+    reconstructed.write();
+    if (rho_ && accelerationPtr_.valid())
+    {
+        volVectorField rhoA
+        (
+            IOobject("vpmCellRhoA", mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensionedVector(faceForce.dimensions()/dimArea, Zero)
+        );
+        rhoA.primitiveFieldRef() = rho_->primitiveField()*accelerationPtr_().field();
+        rhoA.write();
+    }
+}
+
+
 Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
 (
     const surfaceScalarField& faceForce
@@ -201,29 +283,16 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
     // (1.4e7 N/m3 against rho a = 900; cases/bvi-naca0012/README.md), the segments
     // span both directions. Faces without a segment (walls, fixed-velocity inlets) say
     // nothing about A, where reconstruct read them as a zero normal force.
+    const symmTensorField& Minv = cellForceInverse();
     const vectorField& C = mesh_.C().primitiveField();
     const labelUList& own = mesh_.owner();
     const labelUList& nei = mesh_.neighbour();
-    // The fit's matrix sum_f |S_f| d d/|d|^2 depends on the (static) mesh only: built and
-    // inverted at the first call
-    const bool first = !cellForceInverse_.valid();
-    if (first)
-    {
-        cellForceInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
-    }
-    symmTensorField& Minv = *cellForceInverse_;
     vectorField b(mesh_.nCells(), Zero);
     forAll(nei, facei)
     {
         const vector d = C[nei[facei]] - C[own[facei]];
         const scalar wI =
             faceForce[facei]/mesh_.nonOrthDeltaCoeffs()[facei]/magSqr(d);
-        if (first)
-        {
-            const symmTensor wdd = mesh_.magSf()[facei]*sqr(d)/magSqr(d);
-            Minv[own[facei]] += wdd;
-            Minv[nei[facei]] += wdd;
-        }
         b[own[facei]] += wI*d;
         b[nei[facei]] += wI*d;
     }
@@ -239,16 +308,8 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
         forAll(fc, i)
         {
             const vector d = fp.Cf()[i] - C[fc[i]];
-            if (first)
-            {
-                Minv[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
-            }
             b[fc[i]] += Fp[i]/fp.deltaCoeffs()[i]/magSqr(d)*d;
         }
-    }
-    if (first)
-    {
-        invertInPlane(Minv, mesh_);
     }
 
     tmp<volVectorField> tF
@@ -261,24 +322,9 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
         )
     );
     tF.ref().primitiveFieldRef() = Minv & b;
-
     if (debug && mesh_.time().writeTime())
     {
-        tF().write();
-        volVectorField reconstructed(reconstructFlux(faceForce));
-        reconstructed.rename("vpmCellForceReconstruct");
-        reconstructed.write();
-        if (rho_ && accelerationPtr_.valid())
-        {
-            volVectorField rhoA
-            (
-                IOobject("vpmCellRhoA", mesh_.time().timeName(), mesh_),
-                mesh_,
-                dimensionedVector(faceForce.dimensions()/dimArea, Zero)
-            );
-            rhoA.primitiveFieldRef() = rho_->primitiveField()*accelerationPtr_().field();
-            rhoA.write();
-        }
+        writeCellForceChecks(tF(), faceForce);
     }
     return tF;
 }

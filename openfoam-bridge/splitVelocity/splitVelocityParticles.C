@@ -71,7 +71,7 @@ extern "C" int sampleUtilde
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
-void Foam::splitVelocity::createSets()
+void Foam::splitVelocity::createPointSets()
 {
     std::vector<double> x, y;
 
@@ -104,7 +104,11 @@ void Foam::splitVelocity::createSets()
             "cell centres with the gradient"
         );
     }
+}
 
+
+void Foam::splitVelocity::createSegmentSet()
+{
     // Segments owner -> neighbour of internal faces, and owner -> face centre on
     // fixed-pressure patches (elsewhere the velocity condition fixes the flux)
     const labelUList& own = mesh_.owner();
@@ -144,7 +148,7 @@ void Foam::splitVelocity::createSets()
     }
     segmentPatch_.transfer(segPatch);
     segmentFace_.transfer(segFace);
-    std::vector<double> bx, by;
+    std::vector<double> x, y, bx, by;
     xy(a, x, y);
     xy(b, bx, by);
     check

@@ -81,6 +81,44 @@ void Foam::splitVelocity::seedingReference()
 }
 
 
+void Foam::splitVelocity::transferSeeded()
+{
+    // Transfer: u^ and phi^ with the new particles; u~ and phi~ lose the difference,
+    // at every stored time level, so u = u~ + u^ and the total flux do not change
+    const vectorField UhatBefore(UhatPtr_().primitiveField());
+    const surfaceScalarField phiHatBefore("phiHatBefore", *phiHatPtr_);
+    evaluate(mesh_.time().value(), false);
+    const vectorField dUhat(UhatPtr_().primitiveField() - UhatBefore);
+    surfaceScalarField dPhi("dPhiHat", *phiHatPtr_ - phiHatBefore);
+    if (rho_)
+    {
+        dPhi = fvc::interpolate(*rho_)*dPhi;
+    }
+
+    volVectorField& Ut = *UtildePtr_;
+    surfaceScalarField& phiT = *phiTildePtr_;
+    for (label level = 0; level <= Ut.nOldTimes(); ++level)
+    {
+        volVectorField& Ul = level == 0 ? Ut : (level == 1 ? Ut.oldTime() : Ut.oldTime().oldTime());
+        Ul.primitiveFieldRef() -= dUhat;
+    }
+    for (label level = 0; level <= phiT.nOldTimes(); ++level)
+    {
+        surfaceScalarField& phil =
+            level == 0 ? phiT : (level == 1 ? phiT.oldTime() : phiT.oldTime().oldTime());
+        phil -= dPhi;
+    }
+    constrainUtilde();
+    Ut.correctBoundaryConditions();
+    constrainFlux(phiT);
+
+    // The transfer's own check: u~ + u^ is still u
+    transferError_ =
+        gMax(mag(Ut.primitiveField() + UhatPtr_().primitiveField() - U_.primitiveField())())
+       /max(gMax(mag(U_.primitiveField())()), VSMALL);
+}
+
+
 // * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
 
 void Foam::splitVelocity::seed()
@@ -116,39 +154,7 @@ void Foam::splitVelocity::seed()
     seededNow_ = label(seeded);
     if (seeded > 0)
     {
-        // Transfer: u^ and phi^ with the new particles; u~ and phi~ lose the difference,
-        // at every stored time level, so u = u~ + u^ and the total flux do not change
-        const vectorField UhatBefore(UhatPtr_().primitiveField());
-        const surfaceScalarField phiHatBefore("phiHatBefore", *phiHatPtr_);
-        evaluate(runTime.value(), false);
-        const vectorField dUhat(UhatPtr_().primitiveField() - UhatBefore);
-        surfaceScalarField dPhi("dPhiHat", *phiHatPtr_ - phiHatBefore);
-        if (rho_)
-        {
-            dPhi = fvc::interpolate(*rho_)*dPhi;
-        }
-
-        volVectorField& Ut = *UtildePtr_;
-        surfaceScalarField& phiT = *phiTildePtr_;
-        for (label level = 0; level <= Ut.nOldTimes(); ++level)
-        {
-            volVectorField& Ul = level == 0 ? Ut : (level == 1 ? Ut.oldTime() : Ut.oldTime().oldTime());
-            Ul.primitiveFieldRef() -= dUhat;
-        }
-        for (label level = 0; level <= phiT.nOldTimes(); ++level)
-        {
-            surfaceScalarField& phil =
-                level == 0 ? phiT : (level == 1 ? phiT.oldTime() : phiT.oldTime().oldTime());
-            phil -= dPhi;
-        }
-        constrainUtilde();
-        Ut.correctBoundaryConditions();
-        constrainFlux(phiT);
-
-        // The transfer's own check: u~ + u^ is still u
-        transferError_ =
-            gMax(mag(Ut.primitiveField() + UhatPtr_().primitiveField() - U_.primitiveField())())
-           /max(gMax(mag(U_.primitiveField())()), VSMALL);
+        transferSeeded();
     }
     seedTime_ = clock.elapsedTime();
     stepLibraryTime_ += seedTime_;
