@@ -121,6 +121,16 @@ class splitVelocity
         //  [m/s2], for the energy source
         autoPtr<volVectorField::Internal> accelerationPtr_;
 
+        //- Compressible: this outer corrector's momentum face force (momentumFaceForce)
+        //  [kg m/s2] and, with splitPressureGradient gauss, its cell fit (cellForce)
+        //  [kg/m2/s2] (updateMomentumForce)
+        autoPtr<surfaceScalarField> momentumForcePtr_;
+        autoPtr<volVectorField> cellMomentumForcePtr_;
+
+        //- Compressible: splitPressureGradient gauss (the pressure by fvc::grad(p)
+        //  and the particles' force by cellForce) rather than reconstruct
+        bool gaussGradp_ = false;
+
         //- The active components, for the log
         std::string components_;
 
@@ -200,7 +210,8 @@ class splitVelocity
 
     // Private Member Functions
 
-        // Construction, in the constructor's order
+        // Construction, in the constructor's order (splitVelocity.C and the files
+        // of each step's concern)
 
             //- The library from the case's vpmProperties.toml, with the particles
             //  written with the start time on a restart; false (the library freed,
@@ -223,6 +234,17 @@ class splitVelocity
             //- The scales of the blow-up check (checkHealth) from the start
             void setHealthScales();
 
+            //- Register the library's point sets: cell and face centres (and,
+            //  compressible, cell centres with the gradient)
+            void createPointSets();
+
+            //- Register the library's segment set: owner -> neighbour of internal
+            //  faces, owner -> face centre on fixed-pressure patches
+            void createSegmentSet();
+
+            //- The seeding line and the cells it reads
+            void createSeeding();
+
             //- The library's state written with the start time, if any
             void readState();
 
@@ -232,70 +254,152 @@ class splitVelocity
             //- The seeding's relative threshold from the start's mesh vorticity
             void seedingReference();
 
-        //- Abort with the library's message if status is not VPM_OK
-        void check(int status, const char* what) const;
 
-        //- The seeding line and the cells it reads
-        void createSeeding();
+        // The library (splitVelocity.C)
 
-        //- After seeding: u^ and phi^ with the new particles, the difference taken out
-        //  of u~ and phi~ at every stored time level
-        void transferSeeded();
+            //- Abort with the library's message if status is not VPM_OK
+            void check(int status, const char* what) const;
 
-        //- (curl u~).z of one cell, Gauss linear as fvc::curl [1/s]
-        scalar curlZ(const label celli) const;
+            //- x, y of a list of points
+            static void xy
+            (
+                const UList<point>& pts,
+                std::vector<double>& x,
+                std::vector<double>& y
+            );
 
-        //- Stop with a message naming the cell if a magnitude is not finite or beyond
-        //  the bound
-        void checkField(const word& name, const scalarField& magnitude, const scalar bound) const;
+            //- The case's constant/vpmProperties.toml as an absolute path (the -case
+            //  directory's, or the undecomposed case's for a processor directory
+            //  without one)
+            static fileName configFile(const Time& runTime);
 
-        //- Patch field types of u~ from those of u (FatalError for unsupported ones)
-        wordList UtildePatchTypes();
 
-        //- Register the library's point sets: cell and face centres (and,
-        //  compressible, cell centres with the gradient)
-        void createPointSets();
+        // The particle field on the mesh (splitVelocityParticles.C)
 
-        //- Register the library's segment set: owner -> neighbour of internal faces,
-        //  owner -> face centre on fixed-pressure patches
-        void createSegmentSet();
+            //- Evaluate u^, phi^ and (withSource) the face force at time t, with u~
+            //  from the previous level
+            void evaluate(scalar t, bool withSource);
 
-        //- Evaluate u^, phi^ and (withSource) the face force at time t, with u~ from
-        //  the previous level
-        void evaluate(scalar t, bool withSource);
 
-        //- The face force (and, compressible, the face Laplacian and the cell
-        //  acceleration) from the latest particle evaluation and the current u~
-        void faceSources();
+        // Boundary conditions (splitVelocityFields.C)
 
-        //- u~ (x and y) at the two ends of every segment
-        void segmentEndsUtilde
-        (
-            std::vector<double>& ua,
-            std::vector<double>& va,
-            std::vector<double>& ub,
-            std::vector<double>& vb
-        ) const;
+            //- Patch field types of u~ from those of u (FatalError for unsupported
+            //  ones)
+            wordList UtildePatchTypes();
 
-        //- Compressible: a at the cell centres, with the current u~
-        void evaluateCellAcceleration();
+            //- u~_b = u_b - u^_b on fixed-value patches
+            void constrainUtilde();
 
-        //- Line integrals along the segments -> face values x deltaCoeff x |S_f|
-        void toFaces
-        (
-            const std::vector<double>& lineIntegral,
-            surfaceScalarField& faceValue
-        ) const;
+            //- Set phi~ on slip and symmetry patches to -phi^ (zero total normal flux)
+            void constrainFlux(surfaceScalarField& phiHbyA) const;
 
-        //- u~_b = u_b - u^_b on fixed-value patches
-        void constrainUtilde();
+            //- Compressible: phiHbyA += rho_f phi^, and no total flux through slip and
+            //  symmetry patches
+            void addHatFlux
+            (
+                surfaceScalarField& phiHbyA,
+                const surfaceScalarField& rhof
+            ) const;
 
-        //- x, y of a list of points
-        static void xy(const UList<point>& pts, std::vector<double>& x, std::vector<double>& y);
 
-        //- The case's constant/vpmProperties.toml as an absolute path (the -case
-        //  directory's, or the undecomposed case's for a processor directory without one)
-        static fileName configFile(const Time& runTime);
+        // Face forces (splitVelocityForces.C)
+
+            //- The face force (and, compressible, the face Laplacian and the cell
+            //  acceleration) from the latest particle evaluation and the current u~
+            void faceSources();
+
+            //- u~ (x and y) at the two ends of every segment
+            void segmentEndsUtilde
+            (
+                std::vector<double>& ua,
+                std::vector<double>& va,
+                std::vector<double>& ub,
+                std::vector<double>& vb
+            ) const;
+
+            //- Compressible: a at the cell centres, with the current u~
+            void evaluateCellAcceleration();
+
+            //- Line integrals along the segments -> face values x deltaCoeff x |S_f|
+            void toFaces
+            (
+                const std::vector<double>& lineIntegral,
+                surfaceScalarField& faceValue
+            ) const;
+
+            //- Compressible: the momentum face force rho_f a.d|S_f|/(n.d)
+            //  + mu_f Lap(u^)... [kg m/s2], the analogue of snGrad(p)*magSf
+            tmp<surfaceScalarField> momentumFaceForce
+            (
+                const surfaceScalarField& rhof,
+                const volScalarField& muEff
+            ) const;
+
+            //- The cell-centred force of a face force (momentumFaceForce) [kg/m2/s2]:
+            //  the vector whose components along the segments owner -> neighbour best
+            //  fit the face force's line integrals (least squares, weights
+            //  |S_f|/|d|^2). The same as fvc::reconstruct on orthogonal cells off the
+            //  boundary (walls, with no segment, do not count as a zero force); on
+            //  sliver cells whose face normals are nearly parallel it stays bounded,
+            //  where reconstruct does not
+            tmp<volVectorField> cellForce(const surfaceScalarField& faceForce) const;
+
+            //- The inverse of cellForce's least-squares matrix (mesh only; built at
+            //  the first call)
+            const symmTensorField& cellForceInverse() const;
+
+            //- With the debug switch, at write times: cellForce's result,
+            //  fvc::reconstruct of the same face force and (compressible) rho a from
+            //  the particles
+            void writeCellForceChecks
+            (
+                const volVectorField& cellF,
+                const surfaceScalarField& faceForce
+            ) const;
+
+            //- fvc::reconstruct of a face flux (the vector whose normal components
+            //  best fit flux/|S_f|), with the empty direction of a 2D mesh made
+            //  invertible cell by cell. On a mesh of parallelograms (27 degrees)
+            //  fvc::reconstruct of fvc::flux(U) came out wrong at every other cell
+            //  (v = 8,600 m/s for U = 174 m/s; v1912's inv(tensorField) handles the
+            //  empty direction by a test on the first cell only, the likely cause,
+            //  not traced further), and the particles, moving with it, left the
+            //  vortex in one step (tests/test_cell_force.py)
+            tmp<volVectorField> reconstructFlux(const surfaceScalarField& flux) const;
+
+
+        // Compressible energy (splitVelocityEnergy.C)
+
+            //- The energy source of the split form per unit volume [W/m3],
+            //  u^.grad(p) + rho u~.a - u^.divTau (docs/coupling.md), which joins the
+            //  right of the he equation (a at the cell centres, from the particles)
+            tmp<volScalarField::Internal> energySource
+            (
+                const volScalarField& p,
+                const volVectorField& divTau
+            ) const;
+
+
+        // Seeding (splitVelocitySeeding.C)
+
+            //- After seeding: u^ and phi^ with the new particles, the difference
+            //  taken out of u~ and phi~ at every stored time level
+            void transferSeeded();
+
+            //- (curl u~).z of one cell, Gauss linear as fvc::curl [1/s]
+            scalar curlZ(const label celli) const;
+
+
+        // Health checks (splitVelocityReport.C)
+
+            //- Stop with a message naming the cell if a magnitude is not finite or
+            //  beyond the bound
+            void checkField
+            (
+                const word& name,
+                const scalarField& magnitude,
+                const scalar bound
+            ) const;
 
 
 public:
@@ -321,144 +425,141 @@ public:
             const volScalarField* rho = nullptr
         );
 
-        ~splitVelocity();
-
         splitVelocity(const splitVelocity&) = delete;
         void operator=(const splitVelocity&) = delete;
 
 
+    //- Destructor
+    ~splitVelocity();
+
+
     // Member Functions
 
-        //- Is the coupling on?
-        bool active() const
-        {
-            return vpm_ != nullptr;
-        }
+        // Access
 
-        //- Did the run start from a time this solver wrote (Utilde and phiTilde read)?
-        bool restarted() const
-        {
-            return restarted_;
-        }
+            //- Is the coupling on?
+            bool active() const
+            {
+                return vpm_ != nullptr;
+            }
 
-        //- The per-step health check of U, Utilde, p (and rho)
-        void checkHealth() const;
+            //- Did the run start from a time this solver wrote (Utilde and phiTilde
+            //  read)?
+            bool restarted() const
+            {
+                return restarted_;
+            }
 
-        //- Compressible, after the energy equation: stop, naming the cell, where he is
-        //  not finite or below its value at T = 1 K (before the thermo turns it into a
-        //  negative temperature without saying where)
-        void checkEnergy(const volScalarField& he, const volScalarField& heAtOneKelvin) const;
+            //- Compressible: is the energy source on ([sources] energy)?
+            bool energySourceOn() const
+            {
+                return active() && energySource_;
+            }
 
-        //- Compressible, at the start: he, K (and dpdt, when the h form uses it) are
-        //  written with their old times and, on a restart from a time that has them,
-        //  read back, so that the restart reproduces the straight run
-        void restartEnergy(volScalarField& he, volScalarField& K, volScalarField* dpdt) const;
+            volVectorField& Utilde()
+            {
+                return *UtildePtr_;
+            }
 
-        //- Compressible: is the energy source on ([sources] energy)?
-        bool energySourceOn() const
-        {
-            return active() && energySource_;
-        }
+            surfaceScalarField& phiTilde()
+            {
+                return *phiTildePtr_;
+            }
 
-        volVectorField& Utilde()
-        {
-            return *UtildePtr_;
-        }
+            const volVectorField& Uhat() const
+            {
+                return *UhatPtr_;
+            }
 
-        surfaceScalarField& phiTilde()
-        {
-            return *phiTildePtr_;
-        }
+            const surfaceScalarField& phiHat() const
+            {
+                return *phiHatPtr_;
+            }
 
-        const volVectorField& Uhat() const
-        {
-            return *UhatPtr_;
-        }
+            //- The face force, the analogue of snGrad(p)*magSf [m3/s2]
+            const surfaceScalarField& faceForce() const
+            {
+                return *faceForcePtr_;
+            }
 
-        const surfaceScalarField& phiHat() const
-        {
-            return *phiHatPtr_;
-        }
+            //- The active coupling of this run, or null (read by the vpmDip scheme)
+            static const splitVelocity* current()
+            {
+                return current_;
+            }
 
-        //- Start of a time step: advance the particles from t^n to t^(n+1) with u~^n,
-        //  then u^, phi^, the face force and the u~ boundary values at t^(n+1)
-        void correct();
 
-        //- The face force times rAUf, the term that joins phiHbyA
-        tmp<surfaceScalarField> phiForce(const volScalarField& rAU) const;
+        // The time step
 
-        //- End of a time step, on seeding steps: particles from the mesh vorticity on the
-        //  seeding line (Eqs. 26-33), then their velocity and flux taken out of u~ and
-        //  phi~ (and their stored old times), so u and the total flux are unchanged
-        void seed();
+            //- Start of a time step: advance the particles from t^n to t^(n+1) with
+            //  u~^n, then u^, phi^, the face force and the u~ boundary values at
+            //  t^(n+1) (splitVelocityParticles.C)
+            void correct();
 
-        //- Compressible, within an outer corrector: the sources again with the latest
-        //  u~ (the particle field is evaluated once a step, in correct())
-        void updateSources();
+            //- Compressible, within an outer corrector: the sources again with the
+            //  latest u~ (the particle field is evaluated once a step, in correct())
+            void updateSources();
 
-        //- Compressible: the momentum face force rho_f a.d|S_f|/(n.d) + mu_f Lap(u^)...
-        //  [kg m/s2], the analogue of snGrad(p)*magSf
-        tmp<surfaceScalarField> momentumFaceForce
-        (
-            const surfaceScalarField& rhof,
-            const volScalarField& muEff
-        ) const;
+            //- End of a time step, on seeding steps: particles from the mesh vorticity
+            //  on the seeding line (Eqs. 26-33), then their velocity and flux taken out
+            //  of u~ and phi~ (and their stored old times), so u and the total flux
+            //  are unchanged (splitVelocitySeeding.C)
+            void seed();
 
-        //- The cell-centred force of a face force (momentumFaceForce) [kg/m2/s2]:
-        //  the vector whose components along the segments owner -> neighbour best fit
-        //  the face force's line integrals (least squares, weights |S_f|/|d|^2). The
-        //  same as fvc::reconstruct on orthogonal cells off the boundary (walls, with no
-        //  segment, do not count as a zero force); on sliver cells whose face normals
-        //  are nearly parallel it stays bounded, where reconstruct does not
-        tmp<volVectorField> cellForce(const surfaceScalarField& faceForce) const;
 
-        //- The inverse of cellForce's least-squares matrix (built at the first call)
-        const symmTensorField& cellForceInverse() const;
+        // The solvers' terms: where stock writes -grad(p), phiHbyA and U's
+        // corrector. Each is the stock term, or nothing, when inactive.
+        // (splitVelocityForces.C, splitVelocityFields.C, splitVelocityEnergy.C)
 
-        //- With the debug switch, at write times: cellForce's result, fvc::reconstruct
-        //  of the same face force and (compressible) rho a from the particles
-        void writeCellForceChecks
-        (
-            const volVectorField& cellF,
-            const surfaceScalarField& faceForce
-        ) const;
+            //- Compressible, in UEqn.H of every outer corrector: the momentum face
+            //  force rho_f a.d|S_f|/(n.d) + mu_f Lap(u^) with this corrector's rho
+            //  and mu_eff, kept for momentumForce and addToPhiHbyA; with gaussGradp
+            //  (PIMPLE splitPressureGradient gauss) also its cell fit, cellForce
+            void updateMomentumForce(const volScalarField& muEff, const bool gaussGradp);
 
-        //- fvc::reconstruct of a face flux (the vector whose normal components best fit
-        //  flux/|S_f|), with the empty direction of a 2D mesh made invertible cell by
-        //  cell. On a mesh of parallelograms (27 degrees) fvc::reconstruct of
-        //  fvc::flux(U) came out wrong at every other cell (v = 8,600 m/s for U = 174
-        //  m/s; v1912's inv(tensorField) handles the empty direction by a test on the
-        //  first cell only, the likely cause, not traced further), and the particles,
-        //  moving with it, left the vortex in one step (tests/test_cell_force.py)
-        tmp<volVectorField> reconstructFlux(const surfaceScalarField& flux) const;
+            //- The explicit force per unit volume of the momentum equation (of u~,
+            //  per unit mass when incompressible): -grad(p) when inactive.
+            //  Incompressible: reconstructFlux(faceForce) - grad(p). Compressible:
+            //  reconstructFlux(momentum face force - snGrad(p)|S_f|), which keeps the
+            //  two in discrete balance, or with splitPressureGradient gauss
+            //  cellForce(momentum face force) - grad(p)
+            tmp<volVectorField> momentumForce(const volScalarField& p) const;
 
-        //- Compressible: phiHbyA += rho_f phi^, and no total flux through slip and
-        //  symmetry patches
-        void addHatFlux(surfaceScalarField& phiHbyA, const surfaceScalarField& rhof) const;
+            //- phiHbyA += rAUf times the face force (the momentum face force,
+            //  compressible), beside snGrad(p); no total flux through slip and
+            //  symmetry patches; compressible, the hat mass flux rho_f phi^ too, so
+            //  that phiHbyA is the total mass flux (the transonic phid carries both)
+            void addToPhiHbyA
+            (
+                surfaceScalarField& phiHbyA,
+                const surfaceScalarField& rAUf
+            ) const;
 
-        //- Compressible: the energy source of the split form per unit volume [W/m3],
-        //  u^.grad(p) + rho u~.a - u^.divTau (docs/coupling.md), which joins the right
-        //  of the he equation (a at the cell centres, from the particles)
-        tmp<volScalarField::Internal> energySource
-        (
-            const volScalarField& p,
-            const volVectorField& divTau
-        ) const;
+            //- Incompressible, after the pressure equation: Ut (HbyA - rAU grad(p))
+            //  += rAU times the face force reconstructed
+            void addForce(volVectorField& Ut, const volScalarField& rAU) const;
 
-        //- The face force, the analogue of snGrad(p)*magSf [m3/s2]
-        const surfaceScalarField& faceForce() const
-        {
-            return *faceForcePtr_;
-        }
+            //- phiTilde + phiHat (phiTilde itself when inactive)
+            tmp<surfaceScalarField> totalFlux(const surfaceScalarField& phiTilde) const;
 
-        //- phiTilde + phiHat (phiTilde itself when inactive)
-        tmp<surfaceScalarField> totalFlux(const surfaceScalarField& phiTilde) const;
+            //- Compressible, after the pressure equation: phi~ = phi - rho_f phi^ of
+            //  the total mass flux phi
+            void correctPhiTilde(const surfaceScalarField& phi);
 
-        //- Set phi~ on slip and symmetry patches to -phi^ (zero total normal flux)
-        void constrainFlux(surfaceScalarField& phiHbyA) const;
+            //- u = u~ + u^ (U's fixed-value patches keep u_b)
+            void correctU();
 
-        //- u = u~ + u^ (U's fixed-value patches keep u_b)
-        void correctU();
+            //- Compressible, with energySourceOn(): EEqn -= energySource; with
+            //  fluxPressureWork (PIMPLE splitPressureWork flux) its u^.grad(p) in the
+            //  flux form div(phiHat, p) besides
+            void addEnergySource
+            (
+                fvScalarMatrix& EEqn,
+                const volScalarField& p,
+                const volVectorField& divTau,
+                const bool fluxPressureWork
+            ) const;
+
 
         // The case's fvOptions (splitVelocityOptions.C): options that name U act on
         // the total velocity of the equation solved for Utilde; those that name Utilde
@@ -484,38 +585,66 @@ public:
             //- The options' corrections of the velocity, fvOptions.correct(U) in stock
             void correctOptions(fv::optionList& fvOptions);
 
-        //- Total vorticity: curl of u~ plus omega^ of the particles at cell centres
-        tmp<volVectorField> vorticity() const;
 
-        //- The active coupling of this run, or null (read by the vpmDip scheme)
-        static const splitVelocity* current()
-        {
-            return current_;
-        }
+        // Compressible energy: restart and check (splitVelocityEnergy.C)
 
-        //- Do the particles carry the core's enthalpy dip (rust_vpm::dip)?
-        bool hasEnthalpyDip() const;
+            //- At the start: he, K (and dpdt, when the h form uses it) are written
+            //  with their old times and, on a restart from a time that has them, read
+            //  back, so that the restart reproduces the straight run
+            void restartEnergy
+            (
+                volScalarField& he,
+                volScalarField& K,
+                volScalarField* dpdt
+            ) const;
 
-        //- The particles' enthalpy dip h^ [J/kg] at the cell centres (and at the
-        //  boundary faces), and its face values at the internal faces: those whose
-        //  flux difference is the derivative of h^ at the cell centres, where point
-        //  values of h^ would lag (rust_vpm::dip; docs/coupling.md, "The core's
-        //  thermodynamic dip"). Evaluated once per particle move.
-        const volScalarField& cellEnthalpyDip() const;
-        const scalarField& faceEnthalpyDip() const;
+            //- After the energy equation: stop, naming the cell, where he is not
+            //  finite or below its value at T = 1 K (before the thermo turns it into a
+            //  negative temperature without saying where)
+            void checkEnergy
+            (
+                const volScalarField& he,
+                const volScalarField& heAtOneKelvin
+            ) const;
 
-        //- The internal faces in a uniform orthogonal lattice along their normal, to
-        //  1%: the face orthogonal, midway between the cell centres, and both cells as
-        //  wide along the normal as the centres are apart. Only there do the face
-        //  values' sums hold; faceEnthalpyDip is zero on the other faces.
-        const boolList& dipLatticeFaces() const;
 
-        //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write times
-        void write();
+        // The particles' enthalpy dip, for the vpmDip scheme (splitVelocityEnergy.C)
 
-        //- One log line per step: particles, max|u^|, time in the library
-        void report() const;
+            //- Do the particles carry the core's enthalpy dip (rust_vpm::dip)?
+            bool hasEnthalpyDip() const;
+
+            //- The particles' enthalpy dip h^ [J/kg] at the cell centres (and at the
+            //  boundary faces), and its face values at the internal faces: those whose
+            //  flux difference is the derivative of h^ at the cell centres, where point
+            //  values of h^ would lag (rust_vpm::dip; docs/coupling.md, "The core's
+            //  thermodynamic dip"). Evaluated once per particle move.
+            const volScalarField& cellEnthalpyDip() const;
+            const scalarField& faceEnthalpyDip() const;
+
+            //- The internal faces in a uniform orthogonal lattice along their normal,
+            //  to 1%: the face orthogonal, midway between the cell centres, and both
+            //  cells as wide along the normal as the centres are apart. Only there do
+            //  the face values' sums hold; faceEnthalpyDip is zero on the other faces.
+            const boolList& dipLatticeFaces() const;
+
+
+        // Output (splitVelocityReport.C)
+
+            //- Total vorticity: curl of u~ plus omega^ of the particles at cell
+            //  centres
+            tmp<volVectorField> vorticity() const;
+
+            //- The per-step health check of U, Utilde, p (and rho)
+            void checkHealth() const;
+
+            //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write
+            //  times
+            void write();
+
+            //- One log line per step: particles, max|u^|, time in the library
+            void report() const;
 };
+
 
 } // End namespace Foam
 

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <vector>
 
-// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
 Foam::tmp<Foam::volScalarField::Internal> Foam::splitVelocity::energySource
 (
@@ -22,6 +22,33 @@ Foam::tmp<Foam::volScalarField::Internal> Foam::splitVelocity::energySource
         (Uhat & fvc::grad(p)().internalField())
       + rho_->internalField()*(Ut & accelerationPtr_())
       - (Uhat & divTau.internalField());
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::splitVelocity::addEnergySource
+(
+    fvScalarMatrix& EEqn,
+    const volScalarField& p,
+    const volVectorField& divTau,
+    const bool fluxPressureWork
+) const
+{
+    EEqn -= energySource(p, divTau);
+    if (fluxPressureWork)
+    {
+        // u^.grad(p) of the source in the flux form div(phiHat, p) (phiHat is
+        // divergence-free face by face), with the scheme of div(phiv,p): it then
+        // cancels the u^ part of div(phiv,p) exactly, and the pressure work left
+        // is that of Utilde (PIMPLE splitPressureWork)
+        const volScalarField::Internal work
+        (
+            (Uhat().internalField() & fvc::grad(p)().internalField())
+          - fvc::div(phiHat(), p, "div(phiv,p)")().internalField()
+        );
+        EEqn += work;
+    }
 }
 
 

@@ -230,19 +230,6 @@ void Foam::splitVelocity::constrainUtilde()
 }
 
 
-// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
-
-Foam::tmp<Foam::surfaceScalarField>
-Foam::splitVelocity::totalFlux(const surfaceScalarField& phiTilde) const
-{
-    if (!active())
-    {
-        return tmp<surfaceScalarField>(phiTilde);
-    }
-    return phiTilde + phiHat();
-}
-
-
 void Foam::splitVelocity::constrainFlux(surfaceScalarField& phiHbyA) const
 {
     for (const label patchi : slipPatches_)
@@ -270,8 +257,35 @@ void Foam::splitVelocity::addHatFlux
 }
 
 
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::tmp<Foam::surfaceScalarField>
+Foam::splitVelocity::totalFlux(const surfaceScalarField& phiTilde) const
+{
+    if (!active())
+    {
+        return tmp<surfaceScalarField>(phiTilde);
+    }
+    return phiTilde + phiHat();
+}
+
+
+void Foam::splitVelocity::correctPhiTilde(const surfaceScalarField& phi)
+{
+    if (!active())
+    {
+        return;
+    }
+    *phiTildePtr_ = phi - fvc::interpolate(*rho_)*phiHat();
+}
+
+
 void Foam::splitVelocity::correctU()
 {
+    if (!active())
+    {
+        return;
+    }
     U_ = *UtildePtr_ + *UhatPtr_;
     U_.correctBoundaryConditions();
 }

@@ -169,30 +169,6 @@ void Foam::splitVelocity::toFaces
 }
 
 
-// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
-
-void Foam::splitVelocity::updateSources()
-{
-    if (!active())
-    {
-        return;
-    }
-    clockTime clock;
-    faceSources();
-    const scalar t = clock.elapsedTime();
-    phaseTime_[2] += t;
-    stepLibraryTime_ += t;
-    totalLibraryTime_ += t;
-}
-
-
-Foam::tmp<Foam::surfaceScalarField>
-Foam::splitVelocity::phiForce(const volScalarField& rAU) const
-{
-    return fvc::interpolate(rAU)*faceForce();
-}
-
-
 Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
 (
     const surfaceScalarField& rhof,
@@ -392,6 +368,116 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::reconstructFlux
     tU.ref().primitiveFieldRef() = Minv & b;
     tU.ref().correctBoundaryConditions();
     return tU;
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+void Foam::splitVelocity::updateSources()
+{
+    if (!active())
+    {
+        return;
+    }
+    clockTime clock;
+    faceSources();
+    const scalar t = clock.elapsedTime();
+    phaseTime_[2] += t;
+    stepLibraryTime_ += t;
+    totalLibraryTime_ += t;
+}
+
+
+void Foam::splitVelocity::updateMomentumForce
+(
+    const volScalarField& muEff,
+    const bool gaussGradp
+)
+{
+    if (!active())
+    {
+        return;
+    }
+    // The particle source rho a + mu_eff Lap(Uhat) as a face force beside snGrad(p), as
+    // buoyancy, with this corrector's rho and mu_eff
+    momentumForcePtr_.reset(momentumFaceForce(fvc::interpolate(*rho_), muEff).ptr());
+
+    // With splitPressureGradient gauss, also on the cell-centred Utilde, by the least
+    // squares fit of cellForce: fvc::reconstruct of the face force (the default's) grew
+    // 1e4-fold on the BVI airfoil's leading-edge cells, whose face normals are nearly
+    // parallel, and heated them until the run stopped
+    gaussGradp_ = gaussGradp;
+    cellMomentumForcePtr_.clear();
+    if (gaussGradp_)
+    {
+        cellMomentumForcePtr_.reset(cellForce(*momentumForcePtr_).ptr());
+    }
+}
+
+
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::momentumForce
+(
+    const volScalarField& p
+) const
+{
+    if (!active())
+    {
+        return -fvc::grad(p);
+    }
+    if (!rho_)
+    {
+        // The particle source as a face force (reconstructed), the pressure by its
+        // cell gradient as in stock pisoFoam (see addForce)
+        return reconstructFlux(faceForce()) - fvc::grad(p);
+    }
+    if (gaussGradp_)
+    {
+        return *cellMomentumForcePtr_ - fvc::grad(p);
+    }
+    return reconstructFlux(*momentumForcePtr_ - fvc::snGrad(p)*mesh_.magSf());
+}
+
+
+void Foam::splitVelocity::addToPhiHbyA
+(
+    surfaceScalarField& phiHbyA,
+    const surfaceScalarField& rAUf
+) const
+{
+    if (!active())
+    {
+        return;
+    }
+    if (!rho_)
+    {
+        phiHbyA += rAUf*faceForce();
+        constrainFlux(phiHbyA);
+        return;
+    }
+    addHatFlux(phiHbyA, fvc::interpolate(*rho_));
+    phiHbyA += rAUf*(*momentumForcePtr_);
+}
+
+
+void Foam::splitVelocity::addForce
+(
+    volVectorField& Ut,
+    const volScalarField& rAU
+) const
+{
+    if (!active())
+    {
+        return;
+    }
+    // The pressure by its cell gradient, as stock pisoFoam (the caller's HbyA -
+    // rAU grad(p)); only the particles' face force is reconstructed.
+    // reconstruct(-pEqn.flux()/rAUf) (the buoyant-solver form) is the same on uniform
+    // Cartesian cells, but on non-orthogonal ones it amplified round-off exponentially
+    // even without particles (cases/naca0021-seeding/README.md, "Solver change").
+    // The face force is the one phiHbyA carries divided back, (rAU_f F)/rAU_f, as this
+    // term has always been computed; F itself differs from it by round-off.
+    const surfaceScalarField rAUf(fvc::interpolate(rAU));
+    Ut += rAU*reconstructFlux(rAUf*faceForce()/rAUf);
 }
 
 

@@ -19,20 +19,8 @@ vpm.constrainOptions(fvOptions, UEqn);
 
 if (piso.momentumPredictor())
 {
-    if (vpm.active())
-    {
-        // The particle source as a face force (reconstructed), the pressure by its
-        // cell gradient as in stock pisoFoam (see pEqn.H)
-        solve
-        (
-            UEqn
-         == vpm.reconstructFlux(vpm.faceForce()) - fvc::grad(p)
-        );
-    }
-    else
-    {
-        solve(UEqn == -fvc::grad(p));
-    }
+    // Split velocity: -grad(p), with the particles' face force when coupled
+    solve(UEqn == vpm.momentumForce(p));
 
     vpm.correctOptions(fvOptions);
 }

@@ -9,13 +9,7 @@ surfaceScalarField phiHbyA
 
 // Split velocity: the particle source's face force joins phiHbyA beside snGrad(p);
 // on slip and symmetry patches phiTilde = -phiHat (no total flux through them)
-tmp<surfaceScalarField> phiForce;
-if (vpm.active())
-{
-    phiForce = vpm.phiForce(rAU);
-    phiHbyA += phiForce();
-    vpm.constrainFlux(phiHbyA);
-}
+vpm.addToPhiHbyA(phiHbyA, fvc::interpolate(rAU));
 
 MRF.makeRelative(phiHbyA);
 
@@ -32,8 +26,7 @@ while (piso.correctNonOrthogonal())
     // Split velocity: continuity of the total flux, div(phiTilde + phiHat) = 0
     fvScalarMatrix pEqn
     (
-        fvm::laplacian(rAU, p)
-     == fvc::div(vpm.totalFlux(phiHbyA))
+        fvm::laplacian(rAU, p) == fvc::div(vpm.totalFlux(phiHbyA))
     );
 
     pEqn.setReference(pRefCell, pRefValue);
@@ -44,31 +37,18 @@ while (piso.correctNonOrthogonal())
     {
         phiT = phiHbyA - pEqn.flux();
 
-        if (vpm.active())
-        {
-            phi = phiT + vpm.phiHat();
-            // The pressure by its cell gradient, as stock pisoFoam; only the
-            // particles' face force is reconstructed. reconstruct(-pEqn.flux()/rAUf)
-            // (the buoyant-solver form) is the same on uniform Cartesian cells, but on
-            // non-orthogonal ones it amplified round-off exponentially even without
-            // particles (cases/naca0021-seeding/README.md, "Solver change").
-            Ut = HbyA - rAU*fvc::grad(p)
-              + rAU*vpm.reconstructFlux(phiForce()/fvc::interpolate(rAU));
-        }
+        // Split velocity: the total flux phiTilde + phiHat (phiT is phi itself when
+        // inactive: the assignment is then a no-op)
+        phi = vpm.totalFlux(phiT);
     }
 }
 
 #include "continuityErrs.H"
 
-if (vpm.active())
-{
-    Ut.correctBoundaryConditions();
-    vpm.correctOptions(fvOptions);
-    vpm.correctU();
-}
-else
-{
-    U = HbyA - rAU*fvc::grad(p);
-    U.correctBoundaryConditions();
-    fvOptions.correct(U);
-}
+Ut = HbyA - rAU*fvc::grad(p);
+// Split velocity: and the particles' face force, reconstructed
+vpm.addForce(Ut, rAU);
+Ut.correctBoundaryConditions();
+vpm.correctOptions(fvOptions);
+// Split velocity: u = Utilde + Uhat
+vpm.correctU();

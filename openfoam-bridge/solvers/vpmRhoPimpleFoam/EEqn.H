@@ -24,20 +24,10 @@
     // K of Utilde (docs/coupling.md)
     if (vpm.energySourceOn())
     {
-        EEqn -= vpm.energySource(p, -fvc::div(turbulence->devRhoReff()));
-        if (vpmFluxPressureWork)
-        {
-            // u^.grad(p) of the source in the flux form div(phiHat, p) (phiHat is
-            // divergence-free face by face), with the scheme of div(phiv,p): it then
-            // cancels the u^ part of div(phiv,p) exactly, and the pressure work left
-            // is that of Utilde (PIMPLE splitPressureWork)
-            const volScalarField::Internal work
-            (
-                (vpm.Uhat().internalField() & fvc::grad(p)().internalField())
-              - fvc::div(vpm.phiHat(), p, "div(phiv,p)")().internalField()
-            );
-            EEqn += work;
-        }
+        vpm.addEnergySource
+        (
+            EEqn, p, -fvc::div(turbulence->devRhoReff()), vpmFluxPressureWork
+        );
     }
 
     EEqn.relax();

@@ -30,11 +30,7 @@ surfaceScalarField phiHbyA
 
 // Split velocity: the hat mass flux rho_f phiHat and the face force join phiHbyA,
 // which is then the total mass flux (the transonic phid carries both)
-if (vpm.active())
-{
-    vpm.addHatFlux(phiHbyA, fvc::interpolate(rho));
-    phiHbyA += fvc::interpolate(rho*rAtU)*vpmForce();
-}
+vpm.addToPhiHbyA(phiHbyA, fvc::interpolate(rho*rAtU));
 
 fvc::makeRelative(phiHbyA, rho, U);
 MRF.makeRelative(fvc::interpolate(rho), phiHbyA);
@@ -113,29 +109,15 @@ else
 // Explicitly relax pressure for momentum corrector
 p.relax();
 
-if (vpm.active())
-{
-    // Split velocity: Utilde from the face force and the pressure, then the tilde
-    // mass flux and u = Utilde + Uhat
-    Ut = HbyA + rAtU*
-    (
-        vpmGaussGradp
-      ? vpmCellForce() - fvc::grad(p)
-      : vpm.reconstructFlux(vpmForce() - fvc::snGrad(p)*mesh.magSf())
-    );
-    Ut.correctBoundaryConditions();
-    vpm.correctOptions(fvOptions);
-    phiT = phi - fvc::interpolate(rho)*vpm.phiHat();
-    vpm.correctU();
-    K = 0.5*magSqr(Ut);
-}
-else
-{
-    U = HbyA - rAtU*fvc::grad(p);
-    U.correctBoundaryConditions();
-    fvOptions.correct(U);
-    K = 0.5*magSqr(U);
-}
+// Split velocity: Utilde from the pressure and the particles' face force
+// (momentumForce is -grad(p) when inactive), then the tilde mass flux and
+// u = Utilde + Uhat
+Ut = HbyA + rAtU*vpm.momentumForce(p);
+Ut.correctBoundaryConditions();
+vpm.correctOptions(fvOptions);
+vpm.correctPhiTilde(phi);
+vpm.correctU();
+K = 0.5*magSqr(Ut);
 
 if (pressureControl.limit(p))
 {
