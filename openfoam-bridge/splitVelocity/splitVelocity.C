@@ -12,10 +12,12 @@
 namespace Foam
 {
     defineTypeNameAndDebug(splitVelocity, 0);
+    defineTypeNameWithName
+    (
+        splitVelocity::registryEntry,
+        splitVelocity::registryEntry::typeName_()
+    );
 }
-
-
-const Foam::splitVelocity* Foam::splitVelocity::current_ = nullptr;
 
 
 // * * * * * * * * * * * * * Static Member Functions * * * * * * * * * * * * //
@@ -32,6 +34,13 @@ Foam::fileName Foam::splitVelocity::configFile(const Time& runTime)
         return local;
     }
     return runTime.globalPath()/runTime.constant()/"vpmProperties.toml";
+}
+
+
+const Foam::splitVelocity* Foam::splitVelocity::findActive(const objectRegistry& mesh)
+{
+    const registryEntry* entry = mesh.cfindObject<registryEntry>(typeName);
+    return entry ? &entry->coupling() : nullptr;
 }
 
 
@@ -101,7 +110,7 @@ bool Foam::splitVelocity::createLibrary(const fileName& config)
         return false;
     }
     vpm_ = vpm;
-    current_ = this;
+    registryEntry_.reset(new registryEntry(*this));
     return true;
 }
 
@@ -218,14 +227,29 @@ Foam::splitVelocity::splitVelocity
 }
 
 
+Foam::splitVelocity::registryEntry::registryEntry(const splitVelocity& coupling)
+:
+    regIOobject
+    (
+        IOobject
+        (
+            splitVelocity::typeName,
+            coupling.mesh_.time().timeName(),
+            coupling.mesh_,
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        )
+    ),
+    coupling_(coupling)
+{}
+
+
 // * * * * * * * * * * * * * * * * Destructor  * * * * * * * * * * * * * * * //
 
 Foam::splitVelocity::~splitVelocity()
 {
-    if (current_ == this)
-    {
-        current_ = nullptr;
-    }
+    // Out of the registry before the library goes
+    registryEntry_.clear();
     vpm_destroy(vpm_);
 }
 

@@ -55,6 +55,7 @@ SourceFiles
 #include "fvCFD.H"
 #include "clockTime.H"
 #include "meshSearch.H"
+#include "regIOobject.H"
 #include <string>
 #include <vector>
 #include "vpm_bridge.h"
@@ -69,6 +70,40 @@ namespace fv
 
 class splitVelocity
 {
+    // Private classes
+
+        //- The active coupling's entry in its mesh's object registry, under the name
+        //  splitVelocity::typeName: how the vpmDip interpolation scheme, which sees
+        //  only the mesh, finds the coupling (findActive). A holder rather than
+        //  splitVelocity itself: as a regIOobject the class would take on IOobject's
+        //  interface, and its write() (the particles at write times) would hide
+        //  regIOobject::write.
+        class registryEntry
+        :
+            public regIOobject
+        {
+            const splitVelocity& coupling_;
+
+        public:
+
+            TypeNameNoDebug("splitVelocityRegistryEntry");
+
+            //- Register the coupling with its mesh (never read or written)
+            explicit registryEntry(const splitVelocity& coupling);
+
+            const splitVelocity& coupling() const
+            {
+                return coupling_;
+            }
+
+            //- Nothing to write: the entry is NO_WRITE
+            virtual bool writeData(Ostream&) const
+            {
+                return true;
+            }
+        };
+
+
     // Private data
 
         const fvMesh& mesh_;
@@ -186,8 +221,8 @@ class splitVelocity
         //  the mesh is static, so once per run
         mutable autoPtr<boolList> dipLatticePtr_;
 
-        //- The active object, for the vpmDip interpolation scheme (one per run)
-        static const splitVelocity* current_;
+        //- This object in the mesh's registry while it is active
+        autoPtr<registryEntry> registryEntry_;
 
         //- Wall time spent in the library this step and in total [s]
         scalar stepLibraryTime_;
@@ -214,8 +249,9 @@ class splitVelocity
         // of each step's concern)
 
             //- The library from the case's vpmProperties.toml, with the particles
-            //  written with the start time on a restart; false (the library freed,
-            //  the object inactive) if it neither has particles nor seeds any
+            //  written with the start time on a restart, and the object registered
+            //  with the mesh; false (the library freed, the object inactive and not
+            //  registered) if it neither has particles nor seeds any
             bool createLibrary(const fileName& config);
 
             //- Stop unless the run is serial and the mesh 2D in the x-y plane
@@ -482,11 +518,9 @@ public:
                 return *faceForcePtr_;
             }
 
-            //- The active coupling of this run, or null (read by the vpmDip scheme)
-            static const splitVelocity* current()
-            {
-                return current_;
-            }
+            //- The active coupling on this mesh (registered with it under
+            //  splitVelocity::typeName), or null: what the vpmDip scheme reads
+            static const splitVelocity* findActive(const objectRegistry& mesh);
 
 
         // The time step

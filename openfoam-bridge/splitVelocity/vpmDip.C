@@ -67,10 +67,11 @@ class vpmDip
         }
     }
 
-    //- The coupling, if its particles carry a dip
-    static const splitVelocity* source()
+    //- The coupling on this mesh (in its object registry), if its particles carry
+    //  a dip
+    const splitVelocity* source() const
     {
-        const splitVelocity* vpm = splitVelocity::current();
+        const splitVelocity* vpm = splitVelocity::findActive(mesh());
         return vpm && vpm->hasEnthalpyDip() ? vpm : nullptr;
     }
 
