@@ -1,8 +1,10 @@
 /*---------------------------------------------------------------------------*\
-    splitVelocity: the coupling's life with the particle library: the case's
-    constant/vpmProperties.toml, the construction (library, restart, checks of the
-    case, fields, sets, the initial u~), the library's status checks and the
-    destruction. See splitVelocity.H.
+    splitVelocity: the coupling's life with the particle library. The case's
+    constant/vpmProperties.toml, the construction as a sequence of steps (the library
+    with a restart's particles, checks of the case, then the steps of the other files:
+    fields, sets, seeding, the initial u~), the registration with the mesh that the
+    vpmDip scheme looks up, the library's status checks and the destruction. See
+    splitVelocity.H.
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"

@@ -37,13 +37,15 @@ Description
     stock one.
 
 SourceFiles
-    splitVelocity.C           the library, construction and destruction
-    splitVelocityParticles.C  the particle sets, the sampler and u^, phi^
-    splitVelocityFields.C     the fields' boundary conditions
-    splitVelocityForces.C     the face forces, cellForce and reconstructFlux
-    splitVelocityEnergy.C     compressible: the energy source and the enthalpy dip
+    splitVelocity.C           the library: construction, registration, destruction
+    splitVelocityParticles.C  the particle sets, the sampler, the advance, u^ and phi^
+    splitVelocityFields.C     the split fields and their boundary conditions
+    splitVelocityForces.C     the face forces, cellForce, reconstructFlux, and the
+                              force terms of the solvers' momentum and pressure
+    splitVelocityEnergy.C     compressible: the energy source, its restart and check,
+                              and the particles' enthalpy dip
     splitVelocitySeeding.C    seeding
-    splitVelocityReport.C     writing, health checks and the report
+    splitVelocityReport.C     writing, restart state, health checks and the report
     splitVelocityOptions.C    the case's fvOptions
     vpmDip.C                  the vpmDip interpolation scheme (vpmRhoPimpleFoam)
 

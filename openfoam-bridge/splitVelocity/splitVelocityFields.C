@@ -1,7 +1,9 @@
 /*---------------------------------------------------------------------------*\
-    splitVelocity: the fields' boundary conditions. The patch types of u~ from those
-    of u, u~_b = u_b - u^_b on fixed-value patches, no total flux through slip and
-    symmetry patches, the total flux and u = u~ + u^.
+    splitVelocity: the split fields and their boundary conditions. u~, u^, phi^ and
+    the face force (u~ and phi~ read on a restart, otherwise u~ = u - u^ at the start),
+    the fields of the optional components, the patch types of u~ from those of u,
+    u~_b = u_b - u^_b on fixed-value patches, no total flux through slip and symmetry
+    patches, the total flux, phi~ from the compressible total and u = u~ + u^.
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"

@@ -1,6 +1,7 @@
 /*---------------------------------------------------------------------------*\
-    splitVelocity: what a run writes and says. The fields and the particle files
-    (the restart) at write times, the per-step health check of the fields, and the
+    splitVelocity: what a run writes and says, and reads back. The fields and the
+    particle files at write times, the library's state read back on a restart, the
+    health check (its scales from the start, the per-step check of the fields) and the
     per-step report.
 \*---------------------------------------------------------------------------*/
 
