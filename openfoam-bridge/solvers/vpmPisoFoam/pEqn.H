@@ -46,7 +46,7 @@ while (piso.correctNonOrthogonal())
 #include "continuityErrs.H"
 
 Ut = HbyA - rAU*fvc::grad(p);
-// Split velocity: and the particles' face force, reconstructed
+// Split velocity: plus the particles' face force, reconstructed (splitVelocity::addForce)
 vpm.addForce(Ut, rAU);
 Ut.correctBoundaryConditions();
 vpm.correctOptions(fvOptions);
