@@ -7,7 +7,7 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use rust_vpm::bench::uniform_particles;
-use rust_vpm::direct::{direct_sum, Sources};
+use rust_vpm::velocity::direct::{direct_sum, Sources};
 use rust_vpm::{induce, EvalOptions, Method};
 use std::hint::black_box;
 use std::time::Duration;

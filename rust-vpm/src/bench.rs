@@ -14,7 +14,7 @@
 //! the regularized kernel ([`regularized_reference`]) for rust-vpm, and against the direct
 //! point-vortex sum ([`point_vortex_reference`]) for point-vortex codes such as fmm2d.
 
-use crate::direct::{self, Sources};
+use crate::velocity::direct::{self, Sources};
 use crate::Particles;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -102,7 +102,7 @@ pub fn regularized_reference(p: &Particles, tx: &[f64], ty: &[f64]) -> Field6 {
 /// distance 0 from a target is skipped (as fmm2d drops the self term).
 /// u = −k dy/r², v = k dx/r², k = Γ/(2π).
 pub fn point_vortex_reference(p: &Particles, tx: &[f64], ty: &[f64]) -> Field6 {
-    let k: Vec<f64> = p.gamma.iter().map(|g| g * crate::kernel::INV_2PI).collect();
+    let k: Vec<f64> = p.gamma.iter().map(|g| g * crate::velocity::kernel::INV_2PI).collect();
     tx.par_iter()
         .zip(ty.par_iter())
         .map(|(&x, &y)| {

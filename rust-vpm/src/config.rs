@@ -9,7 +9,7 @@
 
 use crate::diffusion::Diffusion;
 use crate::error::{Result, VpmError};
-use crate::evaluate::{EvalOptions, Method};
+use crate::velocity::options::{EvalOptions, Method};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::Deserialize;
 use std::fmt;

@@ -9,11 +9,11 @@
 use crate::config::CouplingConfig;
 use crate::diffusion::Diffusion;
 use crate::error::{Result, VpmError};
-use crate::evaluate::EvalOptions;
 use crate::integrate::{ExternalVelocity, Stepper};
 use crate::remesh::{Lattice, Schedule};
 use crate::scene::{seed_vortices, Core};
 use crate::split_velocity::ParticleRates;
+use crate::velocity::options::EvalOptions;
 use crate::{induce_self, Particles};
 use std::path::Path;
 
@@ -284,8 +284,8 @@ impl Coupler {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::evaluate::induce;
     use crate::scene::lamb_oseen_velocity;
+    use crate::velocity::evaluate::induce;
     use crate::FreeStream;
     use std::path::Path;
 

@@ -163,7 +163,7 @@ pub fn face_enthalpy_dip(p: &Particles, x: &[f64], y: &[f64], nx: &[f64], ny: &[
         return Ok(out);
     }
     // The sums reach `reach` beyond the particles: the box where ∇ĥ is not negligible.
-    let reach = crate::kernel::gaussian_cutoff_radius(p.sigma_max(), SUM_TOL, true);
+    let reach = crate::velocity::kernel::gaussian_cutoff_radius(p.sigma_max(), SUM_TOL, true);
     let [bx0, by0, bx1, by1] = p.bounding_box();
     let (bx0, by0, bx1, by1) = (bx0 - reach, by0 - reach, bx1 + reach, by1 + reach);
     // Per face: the samples m = 0, 1, … on each side whose points fall in the box.

@@ -15,7 +15,8 @@
 
 use crate::diffusion::Diffusion;
 use crate::error::{Result, VpmError};
-use crate::evaluate::{induce_self, EvalOptions};
+use crate::velocity::evaluate::induce_self;
+use crate::velocity::options::EvalOptions;
 use crate::Particles;
 
 /// An externally imposed velocity field u_ext(x, t) (m/s) added to the particle-induced

@@ -135,9 +135,9 @@ mod tests {
     use super::*;
     use crate::config::{VortexConfig, VortexKind};
     use crate::diffusion::Diffusion;
-    use crate::evaluate::EvalOptions;
     use crate::integrate::{NoExternal, Stepper};
     use crate::scene::{lamb_oseen_vorticity, seed_vortices, Core};
+    use crate::velocity::options::EvalOptions;
     use crate::vorticity::{relative_l2, vorticity_at};
 
     fn lattice() -> Lattice {

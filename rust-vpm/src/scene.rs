@@ -744,7 +744,7 @@ mod tests {
         let (h, sigma) = (cfg.particles.spacing, cfg.particles.sigma());
         let s = seed_vortices(&cfg.vortices, h, sigma, 0.0, Core::Exact).unwrap();
         let p = &s.particles;
-        let src = crate::direct::Sources::from_particles(p);
+        let src = crate::velocity::direct::Sources::from_particles(p);
         // Radii r_c/2 … 5 m (5c): uniform through the core, geometric outside.
         let mut radii: Vec<f64> = (0..=60).map(|k| rc * (0.5 + 1.5 * k as f64 / 60.0)).collect();
         radii.extend((1..=120).map(|k| 2.0 * rc * (5.0 / (2.0 * rc)).powf(k as f64 / 120.0)));
@@ -754,7 +754,7 @@ mod tests {
             let (c, sn) = (f64::cos(angle), f64::sin(angle));
             let tx: Vec<f64> = radii.iter().map(|r| v.x + r * c).collect();
             let ty: Vec<f64> = radii.iter().map(|r| v.y + r * sn).collect();
-            let uv = crate::direct::direct_sum(&src, &tx, &ty, false);
+            let uv = crate::velocity::direct::direct_sum(&src, &tx, &ty, false);
             for (i, &r) in radii.iter().enumerate() {
                 let ut = -uv[2 * i] * sn + uv[2 * i + 1] * c;
                 let exact = v.gamma * r / (2.0 * PI * (r * r + rc * rc));

@@ -126,7 +126,7 @@ impl Idw {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: x.len() });
             }
         }
-        crate::evaluate::validate_targets(x, y)?;
+        crate::velocity::evaluate::validate_targets(x, y)?;
         if let Some(i) = w.iter().position(|v| !v.is_finite()) {
             return Err(VpmError::InvalidTarget { index: i, field: "value", value: w[i] });
         }
@@ -262,7 +262,7 @@ impl Seeder {
             x.extend(x2);
             y.extend(y2);
         }
-        crate::evaluate::validate_targets(cells_x, cells_y)?;
+        crate::velocity::evaluate::validate_targets(cells_x, cells_y)?;
         if cells_x.is_empty() {
             return Err(VpmError::InvalidOption {
                 name: "seeding line",

@@ -30,7 +30,9 @@
 //! solver turns into a face-normal force balanced against snGrad(p).
 
 use crate::error::{Result, VpmError};
-use crate::evaluate::{induce, induce_many, EvalOptions, Gradient, Method};
+use crate::velocity::evaluate::{induce, induce_many, validate_targets};
+use crate::velocity::options::{EvalOptions, Method};
+use crate::velocity::result::{Evaluation, Gradient, Induced};
 use crate::vorticity::{laplacian_at, vorticity_at};
 use crate::Particles;
 
@@ -82,7 +84,7 @@ impl PointSet {
         if x.len() != y.len() {
             return Err(VpmError::LengthMismatch { what: "point y", got: y.len(), expected: x.len() });
         }
-        crate::evaluate::validate_targets(&x, &y)?;
+        validate_targets(&x, &y)?;
         Ok(PointSet {
             x,
             y,
@@ -251,7 +253,7 @@ impl PointSet {
 }
 
 /// û with ∇û, and (∂û/∂t, ∂v̂/∂t).
-type FieldAndDdt = (crate::Induced, (Vec<f64>, Vec<f64>));
+type FieldAndDdt = (Induced, (Vec<f64>, Vec<f64>));
 
 /// û with ∇û, and ∂û/∂t by the chain rule (module notes), at the targets: four strength
 /// sets of the same particles, Γ and Γu, Γv (with gradients) and Γ̇, on one FMM tree.
@@ -273,7 +275,7 @@ fn field_and_chain_rule_ddt(
     let gu: Vec<f64> = (0..n).map(|i| g[i] * r.u[i]).collect();
     let gv: Vec<f64> = (0..n).map(|i| g[i] * r.v[i]).collect();
     let sets: [(&[f64], bool); 4] = [(g, true), (&gu, true), (&gv, true), (r.dgamma, false)];
-    let [base, a, b, c]: [crate::Evaluation; 4] = induce_many(particles, &sets, tx, ty, tol, method)?
+    let [base, a, b, c]: [Evaluation; 4] = induce_many(particles, &sets, tx, ty, tol, method)?
         .try_into()
         .map_err(|_| VpmError::InvalidOption { name: "strength sets", value: "4".into(), reason: "internal".into() })?;
     let (ga, gb) = (a.induced.gradient.unwrap_or_default(), b.induced.gradient.unwrap_or_default());

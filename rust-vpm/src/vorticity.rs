@@ -9,10 +9,12 @@
 //! Each target sums its neighbours in increasing particle index, so the result does not
 //! depend on the thread count or on the tree's internal order.
 
-use crate::direct::Sources;
 use crate::error::{Result, VpmError};
-use crate::evaluate::{validate_targets, EvalOptions};
-use crate::{kernel, Particles};
+use crate::velocity::direct::Sources;
+use crate::velocity::evaluate::validate_targets;
+use crate::velocity::kernel;
+use crate::velocity::options::EvalOptions;
+use crate::Particles;
 use rayon::prelude::*;
 use rstar::primitives::GeomWithData;
 use rstar::RTree;
@@ -190,7 +192,7 @@ pub fn relative_l2(a: &[f64], b: &[f64]) -> Result<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::direct::direct_vorticity_laplacian;
+    use crate::velocity::direct::direct_vorticity_laplacian;
 
     /// A lattice block plus a few scattered particles with unequal cores.
     fn cloud() -> Particles {

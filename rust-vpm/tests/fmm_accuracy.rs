@@ -5,7 +5,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rust_vpm::direct::{direct_sum, Sources};
+use rust_vpm::velocity::direct::{direct_sum, Sources};
 use rust_vpm::{induce, EvalOptions, Method, MethodUsed, Particles};
 
 const TOLS: [f64; 3] = [1e-3, 1e-6, 1e-10];
@@ -204,7 +204,8 @@ fn compact_cloud_on_a_large_mesh() {
     let scale = reference.chunks(6).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max);
     let q: Vec<f64> = p.gamma.iter().map(|g| 0.5 * g).collect();
     let evs =
-        rust_vpm::evaluate::induce_many(&p, &[(&p.gamma, true), (&q, false)], &tx, &ty, 1e-6, Method::Fmm).unwrap();
+        rust_vpm::velocity::evaluate::induce_many(&p, &[(&p.gamma, true), (&q, false)], &tx, &ty, 1e-6, Method::Fmm)
+            .unwrap();
     for k in 0..tx.len() {
         let (u, v) = (reference[6 * k], reference[6 * k + 1]);
         let e0 = (evs[0].induced.u[k] - u).hypot(evs[0].induced.v[k] - v);

@@ -3,8 +3,8 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rust_vpm::direct::{direct_sum, Sources};
-use rust_vpm::fmm::{evaluate_with, FmmParams};
+use rust_vpm::velocity::direct::{direct_sum, Sources};
+use rust_vpm::velocity::fmm::{evaluate_with, FmmParams};
 use rust_vpm::{induce, EvalOptions, Method, Particles};
 
 fn uniform(n: usize, seed: u64) -> Particles {

@@ -6,7 +6,8 @@
 //! sources in the same order whatever the vector width or thread count, which keeps the
 //! results bit-identical for 1 and 2 threads.
 
-use crate::kernel;
+use crate::particles::Particles;
+use crate::velocity::kernel;
 use rayon::prelude::*;
 
 /// Targets processed together in the vectorised loops.
@@ -24,7 +25,7 @@ pub struct Sources {
 
 impl Sources {
     /// Prepare particles (in the given order) for summation.
-    pub fn from_particles(p: &crate::Particles) -> Self {
+    pub fn from_particles(p: &Particles) -> Self {
         Sources {
             x: p.x.clone(),
             y: p.y.clone(),
@@ -98,7 +99,7 @@ pub fn p2p(src: SourceSlice<'_>, tx: &[f64], ty: &[f64], gradient: bool, out: &m
 /// Like [`p2p`], but each block of [`LANES`] targets sums the sources at least `r_cut` from
 /// all of its targets with the point-vortex kernel, which has no exponential and costs a
 /// third as much. Beyond r_cut the Gaussian term is below the tolerance (the same rule the
-/// expansions obey, see [`crate::tree`]), so this changes nothing but the cost; `scratch`
+/// expansions obey, see [`crate::velocity::fmm::lists`]), so this changes nothing but the cost; `scratch`
 /// holds the per-block gathers between calls.
 pub fn p2p_split(
     src: SourceSlice<'_>,
@@ -289,7 +290,7 @@ mod tests {
 
     #[test]
     fn blocked_sum_equals_scalar_sum_for_ragged_sizes() {
-        let mut p = crate::Particles::new();
+        let mut p = Particles::new();
         for j in 0..37 {
             let t = j as f64;
             p.push((t * 0.37).sin(), (t * 0.91).cos(), 0.1 + (t * 0.5).sin(), 0.05 + 0.01 * (j % 3) as f64);

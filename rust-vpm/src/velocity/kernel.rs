@@ -10,7 +10,7 @@
 //!
 //! The functions take per-source precomputed factors (`k = Γ/(2π)`, `a = 1/(2σ²)`) and are
 //! `#[inline(always)]`, branch-free scalar code so that the summation loops in
-//! [`crate::direct`] vectorise across targets.
+//! [`crate::velocity::direct`] vectorise across targets.
 
 /// 1/(2π).
 pub const INV_2PI: f64 = 0.5 * std::f64::consts::FRAC_1_PI;

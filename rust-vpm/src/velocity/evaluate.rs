@@ -2,115 +2,13 @@
 //! induced by a particle set at arbitrary targets, by direct summation or the adaptive FMM,
 //! chosen by a cost model.
 
-use crate::direct::{self, Sources};
 use crate::error::{Result, VpmError};
-use crate::{fmm, Particles};
-use nalgebra::Matrix2;
-use rayon::prelude::*;
+use crate::particles::Particles;
+use crate::velocity::direct::{self, Sources};
+use crate::velocity::fmm;
+use crate::velocity::options::{EvalOptions, Method};
+use crate::velocity::result::{Evaluation, Induced, MethodUsed, Timings};
 use std::time::Instant;
-
-/// How to sum the Biot–Savart law.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Deserialize, serde::Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Method {
-    /// Pick direct summation or the FMM from the cost model ([`prefer_direct`]).
-    #[default]
-    Auto,
-    /// O(N·M) direct summation.
-    Direct,
-    /// Adaptive fast multipole method.
-    Fmm,
-}
-
-/// Options of one evaluation.
-#[derive(Debug, Clone, Copy)]
-pub struct EvalOptions {
-    /// Requested relative accuracy of the FMM (1e-15 ≤ tol < 1).
-    pub tol: f64,
-    /// Also compute the velocity gradient.
-    pub gradient: bool,
-    /// Summation method.
-    pub method: Method,
-}
-
-impl Default for EvalOptions {
-    fn default() -> Self {
-        EvalOptions { tol: 1e-6, gradient: false, method: Method::Auto }
-    }
-}
-
-impl EvalOptions {
-    /// Check the tolerance range.
-    pub fn validate(&self) -> Result<()> {
-        if !(self.tol >= 1e-15 && self.tol < 1.0) {
-            return Err(VpmError::InvalidOption {
-                name: "tol",
-                value: self.tol.to_string(),
-                reason: "the FMM tolerance must lie in [1e-15, 1)".into(),
-            });
-        }
-        Ok(())
-    }
-}
-
-/// Velocity gradient components at each target (1/s).
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Gradient {
-    pub dudx: Vec<f64>,
-    pub dudy: Vec<f64>,
-    pub dvdx: Vec<f64>,
-    pub dvdy: Vec<f64>,
-}
-
-/// Particle-induced velocity û (m/s) and optionally ∇û at each target.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Induced {
-    pub u: Vec<f64>,
-    pub v: Vec<f64>,
-    pub gradient: Option<Gradient>,
-}
-
-impl Induced {
-    /// ∇û at target `i` as a matrix [[∂u/∂x, ∂u/∂y], [∂v/∂x, ∂v/∂y]], if computed.
-    pub fn gradient_at(&self, i: usize) -> Option<Matrix2<f64>> {
-        self.gradient.as_ref().map(|g| Matrix2::new(g.dudx[i], g.dudy[i], g.dvdx[i], g.dvdy[i]))
-    }
-
-    /// Split interleaved per-target values (see [`direct::components`]) into columns.
-    pub(crate) fn from_interleaved(vals: &[f64], gradient: bool) -> Self {
-        let nc = direct::components(gradient);
-        let col = |c: usize| vals.par_chunks(nc).map(|t| t[c]).collect::<Vec<f64>>();
-        Induced {
-            u: col(0),
-            v: col(1),
-            gradient: gradient.then(|| Gradient { dudx: col(2), dudy: col(3), dvdx: col(4), dvdy: col(5) }),
-        }
-    }
-}
-
-/// Which path an evaluation took, and at what expansion order.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MethodUsed {
-    Direct,
-    Fmm { order: usize },
-}
-
-/// Wall-clock seconds spent in each phase.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct Timings {
-    /// Building the quadtree and its interaction lists.
-    pub tree: f64,
-    /// Everything else: expansions, translations and near-field sums.
-    pub evaluate: f64,
-}
-
-/// Result of [`induce`]: the field, how it was computed, and how long it took.
-#[derive(Debug, Clone)]
-pub struct Evaluation {
-    pub induced: Induced,
-    pub method: MethodUsed,
-    pub timings: Timings,
-}
 
 /// Cost model: direct summation costs N·M kernel evaluations; the FMM costs about
 /// `FMM_POINT_COST` kernel evaluations' worth per point (its near field of a few hundred

@@ -68,7 +68,7 @@ impl Binomials {
 /// Charge of Eq. 17, c = −iΓ/(2π), so that c/(z − z_j) = u − iv of a point vortex.
 #[inline]
 pub fn charge(gamma: f64) -> C64 {
-    C64::new(0.0, -gamma * crate::kernel::INV_2PI)
+    C64::new(0.0, -gamma * crate::velocity::kernel::INV_2PI)
 }
 
 /// P2M (Eq. 18): add sources (x, y, Γ) to the multipole `m` about (cx, cy) with scale ρ.

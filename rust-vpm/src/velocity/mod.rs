@@ -1,0 +1,9 @@
+//! The velocity evaluation: û and ∇û induced by the particles at any points (Eqs. 9, 25),
+//! by direct summation or the adaptive fast multipole method.
+
+pub mod direct;
+pub mod evaluate;
+pub mod fmm;
+pub mod kernel;
+pub mod options;
+pub mod result;
