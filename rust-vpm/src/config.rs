@@ -7,8 +7,9 @@
 //! out-of-range value, is a [`VpmError::Config`] with the file and the 1-based line and
 //! column (in characters) of the offending key or value.
 
-use crate::diffusion::Diffusion;
 use crate::error::{Result, VpmError};
+use crate::lagrangian::diffusion::Diffusion;
+use crate::lagrangian::vortices::{ParticlesConfig, VortexConfig, VortexKind};
 use crate::velocity::options::{EvalOptions, Method};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};
 use serde::Deserialize;
@@ -124,31 +125,6 @@ pub struct DiffusionConfig {
     pub nu: f64,
 }
 
-/// `[particles]`: the initial lattice.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParticlesConfig {
-    /// Lattice spacing h (m), > 0; particle volume V = h² (Eqs. 8, 31).
-    pub spacing: f64,
-    /// Core radius σ (m), > 0 (exclusive with `overlap`).
-    #[serde(default)]
-    pub sigma: Option<f64>,
-    /// Overlap ratio β, > 0, giving σ = h/β (Eq. 28; the paper uses β = 0.5).
-    #[serde(default)]
-    pub overlap: Option<f64>,
-}
-
-impl ParticlesConfig {
-    /// The core radius σ (m). Call after [`SceneConfig::validate`].
-    pub fn sigma(&self) -> f64 {
-        match (self.sigma, self.overlap) {
-            (Some(s), _) => s,
-            (None, Some(b)) => self.spacing / b,
-            (None, None) => self.spacing,
-        }
-    }
-}
-
 /// `[free_stream]`: a uniform velocity added in Eq. 7.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -159,41 +135,6 @@ pub struct FreeStreamConfig {
     /// y velocity (m/s).
     #[serde(default)]
     pub v: f64,
-}
-
-/// The analytic vortex models available for initialisation.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum VortexKind {
-    /// ω = Γ/(π r_c²) e^(−r²/r_c²), u_θ = Γ/(2πr)(1 − e^(−r²/r_c²)).
-    LambOseen,
-    /// u_θ = Γ r/(2π(r² + r_c²)), ω = Γ r_c²/(π(r² + r_c²)²).
-    Scully,
-    /// A single particle of strength Γ and core `particles.sigma`.
-    Point,
-}
-
-/// `[[vortex]]`: one analytic vortex.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct VortexConfig {
-    /// Model.
-    pub kind: VortexKind,
-    /// Centre x (m).
-    pub x: f64,
-    /// Centre y (m).
-    pub y: f64,
-    /// Circulation Γ (m²/s), counter-clockwise positive, ≠ 0.
-    pub gamma: f64,
-    /// Core radius r_c (m), > 0; required for lamb-oseen and scully, not allowed for point.
-    #[serde(default)]
-    pub core_radius: Option<f64>,
-    /// Seeding radius R (m), > 0: particles are placed on lattice nodes with r ≤ R. Default
-    /// R₀ = 3.717 r_c (Lamb–Oseen: 1e-6 of Γ outside) or 9.95 r_c (Scully: 1% of Γ
-    /// outside), widened to √(R₀² + 3.717²·4ν t_end) with diffusion (see
-    /// [`crate::scene::seeding_radius`]).
-    #[serde(default)]
-    pub radius: Option<f64>,
 }
 
 /// `[output]`: particle files.
@@ -377,7 +318,7 @@ fn one_radian() -> f64 {
     1.0
 }
 
-/// `[remesh]`: M4′ remeshing onto the seeding lattice ([`crate::remesh`]).
+/// `[remesh]`: M4′ remeshing onto the seeding lattice ([`crate::lagrangian::remesh`]).
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RemeshConfig {

@@ -1,17 +1,18 @@
 //! The particle side of a coupled split-velocity solver: the particles, their motion with
 //! the total local velocity (Eq. 7 with u_ext = ũ from the mesh), PSE diffusion with the
-//! CFD's viscosity (Eq. 8), remeshing onto the seeding lattice ([`crate::remesh`]), and the
+//! CFD's viscosity (Eq. 8), remeshing onto the seeding lattice ([`crate::lagrangian::remesh`]), and the
 //! removal of particles that leave the mesh.
 //!
 //! The CFD code owns time: it calls [`Coupler::advance`] once per time step with a sampler
 //! of ũ, then evaluates û and the sources at its points ([`crate::split_velocity`]).
 
 use crate::config::CouplingConfig;
-use crate::diffusion::Diffusion;
+use crate::dip;
 use crate::error::{Result, VpmError};
-use crate::integrate::{ExternalVelocity, Stepper};
-use crate::remesh::{Lattice, Schedule};
-use crate::scene::{seed_vortices, Core};
+use crate::lagrangian::diffusion::Diffusion;
+use crate::lagrangian::integrate::{ExternalVelocity, Stepper};
+use crate::lagrangian::remesh::{Lattice, Schedule};
+use crate::lagrangian::vortices::{seed_vortices, Core};
 use crate::split_velocity::ParticleRates;
 use crate::velocity::options::EvalOptions;
 use crate::{induce_self, Particles};
@@ -83,7 +84,7 @@ pub struct Coupler {
 
 impl Coupler {
     /// Seed the configured vortices (their cores represented exactly, see
-    /// [`Core::Exact`]) for a run with laminar viscosity `nu` (m²/s) lasting `duration` (s),
+    /// [`Core::Exact`], carrying their enthalpy dips, [`dip::seed_vortex_dips`]) for a run with laminar viscosity `nu` (m²/s) lasting `duration` (s),
     /// which widens the seeding radius for viscous spreading.
     pub fn new(config: CouplingConfig, nu: f64, duration: f64) -> Result<Self> {
         if !(nu.is_finite() && nu >= 0.0) {
@@ -103,7 +104,8 @@ impl Coupler {
         let (h, sigma) = (config.particles.spacing, config.particles.sigma());
         let diffuse = config.diffusion.enabled && nu > 0.0;
         let spread2 = if diffuse { 4.0 * nu * duration } else { 0.0 };
-        let particles = seed_vortices(&config.vortices, h, sigma, spread2, Core::Exact)?.particles;
+        let mut particles = seed_vortices(&config.vortices, h, sigma, spread2, Core::Exact)?.particles;
+        dip::seed_vortex_dips(&mut particles, &config.vortices, h, sigma, spread2)?;
         let diffusion = if diffuse { Some(Diffusion::for_lattice(nu, h, sigma)?) } else { None };
         // Diffusion is slow beside convection here (νΔt/σ² ≪ 1): one PSE rate per step.
         let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?.with_diffusion_every_stage(false);
@@ -284,7 +286,7 @@ impl Coupler {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::lamb_oseen_velocity;
+    use crate::lagrangian::vortices::lamb_oseen_velocity;
     use crate::velocity::evaluate::induce;
     use crate::FreeStream;
     use std::path::Path;

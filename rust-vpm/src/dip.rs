@@ -36,9 +36,9 @@
 //!   after 50 r_c went from 0.054 (exact point values at the faces) to 0.030 with exact
 //!   face values of this kind.
 
-use crate::config::{VortexConfig, VortexKind};
-use crate::error::Result;
-use crate::vorticity::{laplacian_at, vorticity_at};
+use crate::error::{Result, VpmError};
+use crate::lagrangian::vortices::{lattice_offsets, VortexConfig, VortexKind};
+use crate::lagrangian::vorticity::{laplacian_at, vorticity_at};
 use crate::Particles;
 use std::f64::consts::PI;
 
@@ -118,6 +118,30 @@ pub fn seed_strengths(v: &VortexConfig, dx: &[f64], dy: &[f64], h: f64, sigma: f
     Ok(p.h_dip)
 }
 
+/// Give the lattice particles of `vortices` in `p`, as
+/// [`crate::lagrangian::vortices::seed_vortices`] seeded them (spacing `h`, cores `sigma`,
+/// viscous spread `spread2`, vortex after vortex), their enthalpy-dip strengths: those of
+/// [`seed_strengths`] for each vortex itself, not for the narrower core a
+/// [`crate::lagrangian::vortices::Core::Exact`] lattice samples. Point vortices carry none.
+pub fn seed_vortex_dips(p: &mut Particles, vortices: &[VortexConfig], h: f64, sigma: f64, spread2: f64) -> Result<()> {
+    let mut first = 0;
+    for v in vortices {
+        if v.kind == VortexKind::Point {
+            first += 1;
+            continue;
+        }
+        let (dx, dy, radius) = lattice_offsets(v, h, spread2);
+        let q = seed_strengths(v, &dx, &dy, h, sigma, radius)?;
+        let expected = first + q.len();
+        let Some(slot) = p.h_dip.get_mut(first..expected) else {
+            return Err(VpmError::LengthMismatch { what: "particles of the vortices", got: p.len(), expected });
+        };
+        slot.copy_from_slice(&q);
+        first = expected;
+    }
+    p.validate()
+}
+
 /// ĥ(x) = Σ q_i ζ_σi(x − x_i) (J/kg) at the targets.
 pub fn enthalpy_dip_at(p: &Particles, tx: &[f64], ty: &[f64]) -> Result<Vec<f64>> {
     if !p.has_h_dip() {
@@ -147,11 +171,11 @@ pub fn face_enthalpy_dip(p: &Particles, x: &[f64], y: &[f64], nx: &[f64], ny: &[
     let n = x.len();
     for (what, len) in [("face y", y.len()), ("face nx", nx.len()), ("face ny", ny.len()), ("face h", h.len())] {
         if len != n {
-            return Err(crate::VpmError::LengthMismatch { what, got: len, expected: n });
+            return Err(VpmError::LengthMismatch { what, got: len, expected: n });
         }
     }
     if let Some(i) = (0..n).find(|&i| !(h[i].is_finite() && h[i] > 0.0)) {
-        return Err(crate::VpmError::InvalidOption {
+        return Err(VpmError::InvalidOption {
             name: "face spacing",
             value: h[i].to_string(),
             reason: format!("face {i}: the distance between its cell centres must be finite and > 0"),
@@ -200,7 +224,14 @@ pub fn face_enthalpy_dip(p: &Particles, x: &[f64], y: &[f64], nx: &[f64], ny: &[
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::{seed_vortices, Core};
+    use crate::lagrangian::vortices::{seed_vortices, seeding_radius, Core};
+
+    /// The particles of one vortex as a coupled solver seeds them: exact core and dip.
+    fn seed_with_dip(v: VortexConfig, h: f64, sigma: f64) -> Particles {
+        let mut p = seed_vortices(&[v], h, sigma, 0.0, Core::Exact).unwrap().particles;
+        seed_vortex_dips(&mut p, &[v], h, sigma, 0.0).unwrap();
+        p
+    }
 
     fn lamb_oseen(gamma: f64, rc: f64) -> VortexConfig {
         VortexConfig { kind: VortexKind::LambOseen, x: 0.0, y: 0.0, gamma, core_radius: Some(rc), radius: None }
@@ -241,20 +272,20 @@ mod tests {
     fn seeded_particles_carry_the_dip_inside_the_seeding_radius() {
         let (gamma, rc, h, sigma) = (52.11, 0.1, 0.02, 0.02);
         let v = lamb_oseen(gamma, rc);
-        let scene = seed_vortices(&[v], h, sigma, 0.0, Core::Exact).unwrap();
-        let radius = crate::scene::seeding_radius(&v, 0.0);
+        let particles = seed_with_dip(v, h, sigma);
+        let radius = seeding_radius(&v, 0.0);
         let edge = enthalpy_dip(&v, radius);
         let centre = enthalpy_dip(&v, 0.0) - edge;
         let r: Vec<f64> = (0..=30).map(|i| i as f64 * 0.01).collect();
-        let got = enthalpy_dip_at(&scene.particles, &r, &vec![0.0; r.len()]).unwrap();
+        let got = enthalpy_dip_at(&particles, &r, &vec![0.0; r.len()]).unwrap();
         for (ri, g) in r.iter().zip(&got) {
             let want = enthalpy_dip(&v, *ri) - edge;
             assert!((g - want).abs() < 5e-4 * centre.abs(), "r {ri}: {g} vs {want}");
         }
         // Without the blur correction (q_i = h² ĥ_R(x_i)) the centre is more than 1% off.
-        let plain: f64 = (0..scene.particles.len())
+        let plain: f64 = (0..particles.len())
             .map(|i| {
-                let (x, y) = (scene.particles.x[i], scene.particles.y[i]);
+                let (x, y) = (particles.x[i], particles.y[i]);
                 h * h * (enthalpy_dip(&v, x.hypot(y)) - edge) * (-(x * x + y * y) / (2.0 * sigma * sigma)).exp()
                     / (2.0 * PI * sigma * sigma)
             })
@@ -267,7 +298,7 @@ mod tests {
         // A dip of core r_c = h carried along x: (F(x + h/2) − F(x − h/2))/h against ∂ĥ/∂x.
         let (gamma, rc, hp, sigma) = (52.11, 0.1, 0.02, 0.02);
         let v = lamb_oseen(gamma, rc);
-        let p = seed_vortices(&[v], hp, sigma, 0.0, Core::Exact).unwrap().particles;
+        let p = seed_with_dip(v, hp, sigma);
         let h = rc;
         let xs: Vec<f64> = (-6..=6).map(|i| i as f64 * 0.5 * h + 0.013).collect();
         let (mut err_face, mut err_point, mut norm) = (0.0f64, 0.0f64, 0.0f64);

@@ -516,8 +516,8 @@ pub fn line_strengths(x: &[f64], y: &[f64], sigma: f64, omega: &[f64], dissipati
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::lamb_oseen_vorticity;
-    use crate::vorticity::vorticity_at;
+    use crate::lagrangian::vortices::lamb_oseen_vorticity;
+    use crate::lagrangian::vorticity::vorticity_at;
     use crate::Particles;
 
     #[test]

@@ -30,10 +30,10 @@
 //! solver turns into a face-normal force balanced against snGrad(p).
 
 use crate::error::{Result, VpmError};
+use crate::lagrangian::vorticity::{laplacian_at, vorticity_at};
 use crate::velocity::evaluate::{induce, induce_many, validate_targets};
 use crate::velocity::options::{EvalOptions, Method};
 use crate::velocity::result::{Evaluation, Gradient, Induced};
-use crate::vorticity::{laplacian_at, vorticity_at};
 use crate::Particles;
 
 /// What a [`PointSet`] evaluates besides û.
@@ -473,7 +473,7 @@ impl SegmentSet {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::lamb_oseen_velocity;
+    use crate::lagrangian::vortices::lamb_oseen_velocity;
     use std::f64::consts::PI;
 
     /// One Gaussian particle is exactly a Lamb–Oseen vortex of core r_c = √2 σ (Eqs. 5, 9).

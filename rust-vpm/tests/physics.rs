@@ -6,8 +6,9 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rust_vpm::config::{CouplingConfig, SceneConfig};
-use rust_vpm::scene::{build_scene, lamb_oseen_vorticity, run_scene, Accuracy};
-use rust_vpm::vorticity::relative_l2;
+use rust_vpm::lagrangian::vortices::lamb_oseen_vorticity;
+use rust_vpm::lagrangian::vorticity::relative_l2;
+use rust_vpm::scene::{build_scene, run_scene, Accuracy};
 use rust_vpm::{vorticity_at, Diffusion, EvalOptions, Method, NoExternal, Particles, Stepper, VpmError};
 use std::f64::consts::PI;
 use std::path::Path;

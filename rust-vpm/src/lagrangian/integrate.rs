@@ -13,8 +13,8 @@
 //! drift only by round-off and summation error; quadratic ones such as the angular impulse
 //! drift at O(Δt⁴).
 
-use crate::diffusion::Diffusion;
 use crate::error::{Result, VpmError};
+use crate::lagrangian::diffusion::Diffusion;
 use crate::velocity::evaluate::induce_self;
 use crate::velocity::options::EvalOptions;
 use crate::Particles;
@@ -156,20 +156,7 @@ impl Stepper {
         ext: &dyn ExternalVelocity,
         first: Option<(&[f64], &[f64], &[f64])>,
     ) -> Result<()> {
-        if !t.is_finite() {
-            return Err(VpmError::InvalidOption {
-                name: "t",
-                value: t.to_string(),
-                reason: "the time must be finite".into(),
-            });
-        }
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(VpmError::InvalidOption {
-                name: "dt",
-                value: dt.to_string(),
-                reason: "the time step must be finite and positive".into(),
-            });
-        }
+        check_time_and_step(t, dt)?;
         p.validate()?;
         let n = p.len();
         if n == 0 {
@@ -183,56 +170,77 @@ impl Stepper {
             buf.resize(n, 0.0);
         }
         self.stage.clone_from(p);
-
         for s in 0..4 {
-            let t_s = if s == 0 { t } else { t + RK4_NODES[s - 1] * dt };
-            // Stage derivative k_s at the current stage state.
             let given = first.filter(|f| s == 0 && f.0.len() == n && f.1.len() == n && f.2.len() == n);
-            let computed;
-            let (own_u, own_v): (&[f64], &[f64]) = match given {
-                Some((u, v, dg)) => {
-                    self.dgamma.copy_from_slice(dg);
-                    (u, v)
+            self.stage_step(p, s, t, dt, ext, given)?;
+        }
+        self.combine(p, t, dt)?;
+        std::mem::swap(p, &mut self.stage);
+        self.steps_taken += 1;
+        Ok(())
+    }
+
+    /// RK4 stage `s` (0..4) of the step from `p` at `t`: the stage derivative k_s at the
+    /// stage state (from `given` û_p, v̂_p, dΓ/dt if any), added to the weighted sums, and
+    /// the next stage state y₀ + c_s Δt k_s.
+    fn stage_step(
+        &mut self,
+        p: &Particles,
+        s: usize,
+        t: f64,
+        dt: f64,
+        ext: &dyn ExternalVelocity,
+        given: Option<(&[f64], &[f64], &[f64])>,
+    ) -> Result<()> {
+        let t_s = if s == 0 { t } else { t + RK4_NODES[s - 1] * dt };
+        let computed;
+        let (own_u, own_v): (&[f64], &[f64]) = match given {
+            Some((u, v, dg)) => {
+                self.dgamma.copy_from_slice(dg);
+                (u, v)
+            }
+            None => {
+                computed = induce_self(&self.stage, &self.opts)?.induced;
+                if let Some(d) = self.diffusion.as_ref().filter(|_| s == 0 || self.diffusion_every_stage) {
+                    d.rate(&self.stage, &mut self.dgamma)?;
                 }
-                None => {
-                    computed = induce_self(&self.stage, &self.opts)?.induced;
-                    if let Some(d) = self.diffusion.as_ref().filter(|_| s == 0 || self.diffusion_every_stage) {
-                        d.rate(&self.stage, &mut self.dgamma)?;
-                    }
-                    (&computed.u, &computed.v)
-                }
-            };
-            ext.velocity(&self.stage.x, &self.stage.y, t_s, &mut self.ext_u, &mut self.ext_v);
-            let w = RK4_WEIGHTS[s];
-            for i in 0..n {
-                let kx = own_u[i] + self.ext_u[i];
-                let ky = own_v[i] + self.ext_v[i];
-                let kg = self.dgamma[i];
-                if !(kx.is_finite() && ky.is_finite() && kg.is_finite()) {
-                    let (field, value) = if !kx.is_finite() {
-                        ("dx/dt", kx)
-                    } else if !ky.is_finite() {
-                        ("dy/dt", ky)
-                    } else {
-                        ("dgamma/dt", kg)
-                    };
-                    return Err(self.diverged(t, format!("particle {i}: {field} = {value} at RK4 stage {}", s + 1)));
-                }
-                self.acc_x[i] += w * kx;
-                self.acc_y[i] += w * ky;
-                self.acc_g[i] += w * kg;
-                if s < 3 {
-                    let c = RK4_NODES[s] * dt;
-                    self.stage.x[i] = p.x[i] + c * kx;
-                    self.stage.y[i] = p.y[i] + c * ky;
-                    self.stage.gamma[i] = p.gamma[i] + c * kg;
-                }
+                (&computed.u, &computed.v)
+            }
+        };
+        ext.velocity(&self.stage.x, &self.stage.y, t_s, &mut self.ext_u, &mut self.ext_v);
+        let w = RK4_WEIGHTS[s];
+        for i in 0..p.len() {
+            let kx = own_u[i] + self.ext_u[i];
+            let ky = own_v[i] + self.ext_v[i];
+            let kg = self.dgamma[i];
+            if !(kx.is_finite() && ky.is_finite() && kg.is_finite()) {
+                let (field, value) = if !kx.is_finite() {
+                    ("dx/dt", kx)
+                } else if !ky.is_finite() {
+                    ("dy/dt", ky)
+                } else {
+                    ("dgamma/dt", kg)
+                };
+                return Err(self.diverged(t, format!("particle {i}: {field} = {value} at RK4 stage {}", s + 1)));
+            }
+            self.acc_x[i] += w * kx;
+            self.acc_y[i] += w * ky;
+            self.acc_g[i] += w * kg;
+            if s < 3 {
+                let c = RK4_NODES[s] * dt;
+                self.stage.x[i] = p.x[i] + c * kx;
+                self.stage.y[i] = p.y[i] + c * ky;
+                self.stage.gamma[i] = p.gamma[i] + c * kg;
             }
         }
+        Ok(())
+    }
 
-        // Combine into the stage buffer first so that a failure leaves `p` untouched.
+    /// The state at t + dt from `p` and the weighted stage sums, into the stage buffer
+    /// first so that a failure leaves `p` untouched.
+    fn combine(&mut self, p: &Particles, t: f64, dt: f64) -> Result<()> {
         let h6 = dt / 6.0;
-        for i in 0..n {
+        for i in 0..p.len() {
             self.stage.x[i] = p.x[i] + h6 * self.acc_x[i];
             self.stage.y[i] = p.y[i] + h6 * self.acc_y[i];
             self.stage.gamma[i] = p.gamma[i] + h6 * self.acc_g[i];
@@ -242,14 +250,31 @@ impl Stepper {
                 }
             }
         }
-        std::mem::swap(p, &mut self.stage);
-        self.steps_taken += 1;
         Ok(())
     }
 
     fn diverged(&self, t: f64, what: String) -> VpmError {
         VpmError::Diverged { step: self.steps_taken, time: t, what }
     }
+}
+
+/// A step must start at a finite time `t` (s) and have a finite, positive `dt` (s).
+fn check_time_and_step(t: f64, dt: f64) -> Result<()> {
+    if !t.is_finite() {
+        return Err(VpmError::InvalidOption {
+            name: "t",
+            value: t.to_string(),
+            reason: "the time must be finite".into(),
+        });
+    }
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(VpmError::InvalidOption {
+            name: "dt",
+            value: dt.to_string(),
+            reason: "the time step must be finite and positive".into(),
+        });
+    }
+    Ok(())
 }
 
 /// One RK4 step of Eq. 7 without diffusion: `p` moves with û_p + u_ext from `t` to

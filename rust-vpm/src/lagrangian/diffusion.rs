@@ -17,7 +17,7 @@
 //! at 4νΣΓ_i as in the continuum, as long as the particles cover the vorticity's support.
 
 use crate::error::{Result, VpmError};
-use crate::vorticity::Neighbours;
+use crate::lagrangian::neighbours::Neighbours;
 use crate::Particles;
 use rayon::prelude::*;
 

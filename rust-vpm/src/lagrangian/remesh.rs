@@ -120,7 +120,7 @@ impl Schedule {
         let k = strongest.len().min(16);
         strongest.select_nth_unstable_by(k - 1, |&a, &b| p.gamma[b].abs().total_cmp(&p.gamma[a].abs()));
         let (tx, ty): (Vec<f64>, Vec<f64>) = strongest[..k].iter().map(|&i| (p.x[i], p.y[i])).unzip();
-        let w = crate::vorticity::vorticity_at(p, &tx, &ty, tol)?;
+        let w = crate::lagrangian::vorticity::vorticity_at(p, &tx, &ty, tol)?;
         self.turned += 0.5 * w.iter().fold(0.0f64, |m, w| m.max(w.abs())) * dt;
         if self.turned >= self.rotation {
             self.turned = 0.0;
@@ -133,12 +133,12 @@ impl Schedule {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::config::{VortexConfig, VortexKind};
-    use crate::diffusion::Diffusion;
-    use crate::integrate::{NoExternal, Stepper};
-    use crate::scene::{lamb_oseen_vorticity, seed_vortices, Core};
+    use crate::lagrangian::diffusion::Diffusion;
+    use crate::lagrangian::integrate::{NoExternal, Stepper};
+    use crate::lagrangian::vortices::{lamb_oseen_vorticity, seed_vortices, Core};
+    use crate::lagrangian::vortices::{VortexConfig, VortexKind};
+    use crate::lagrangian::vorticity::{relative_l2, vorticity_at};
     use crate::velocity::options::EvalOptions;
-    use crate::vorticity::{relative_l2, vorticity_at};
 
     fn lattice() -> Lattice {
         Lattice { origin: (0.0, 0.0), h: 0.1, sigma: 0.1, drop_below: 1e-12 }

@@ -1,0 +1,9 @@
+//! The particle method: analytic vortices on lattices (Eq. 31), ω̂ and ∇²û at points
+//! (Eqs. 4, 8), RK4 convection (Eq. 7), PSE diffusion (Eq. 8) and remeshing.
+
+pub mod diffusion;
+pub mod integrate;
+pub mod neighbours;
+pub mod remesh;
+pub mod vortices;
+pub mod vorticity;
