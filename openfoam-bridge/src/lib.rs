@@ -12,8 +12,10 @@
 // use; marking them `unsafe fn` would change nothing for their C callers.
 #![allow(clippy::not_unsafe_ptr_arg_deref)]
 
-use rust_vpm::seeding::Seeder;
-use rust_vpm::split_velocity::{PointSet, SegmentSet, Wants};
+use rust_vpm::coupling::seeding::seeder::Seeder;
+use rust_vpm::coupling::sources::points::PointSet;
+use rust_vpm::coupling::sources::segments::SegmentSet;
+use rust_vpm::coupling::sources::Wants;
 use rust_vpm::{io, Coupler, CouplerState, CouplingConfig, ExternalVelocity, Particles, VpmError};
 use std::cell::RefCell;
 use std::ffi::{c_char, c_int, c_uchar, c_void, CStr, CString};
@@ -852,7 +854,7 @@ pub extern "C" fn vpm_point_set_vorticity(solver: *const VpmSolver, id: usize, m
     })
 }
 
-/// Whether the particles carry an enthalpy dip (1) or not (0): `rust_vpm::dip`.
+/// Whether the particles carry an enthalpy dip (1) or not (0): `rust_vpm::coupling::dip`.
 #[no_mangle]
 pub extern "C" fn vpm_has_enthalpy_dip(solver: *const VpmSolver, yes: *mut c_int) -> c_int {
     guard("vpm_has_enthalpy_dip", || {
@@ -872,7 +874,7 @@ pub extern "C" fn vpm_enthalpy_dip(
 ) -> c_int {
     guard("vpm_enthalpy_dip", || {
         let p = arg(solver, "solver")?.coupler.particles();
-        let h = rust_vpm::dip::enthalpy_dip_at(p, slice(x, n, "x")?, slice(y, n, "y")?)?;
+        let h = rust_vpm::coupling::dip::enthalpy_dip_at(p, slice(x, n, "x")?, slice(y, n, "y")?)?;
         slice_mut(out, n, "out")?.copy_from_slice(&h);
         Ok(())
     })
@@ -880,7 +882,7 @@ pub extern "C" fn vpm_enthalpy_dip(
 
 /// The face value of the particles' enthalpy dip (J/kg) at `n` faces: centre (x, y) (m),
 /// unit normal (nx, ny), distance h (m) between the face's two cell centres along the
-/// normal (`rust_vpm::dip::face_enthalpy_dip`).
+/// normal (`rust_vpm::coupling::dip::face_enthalpy_dip`).
 #[no_mangle]
 pub extern "C" fn vpm_face_enthalpy_dip(
     solver: *const VpmSolver,
@@ -894,7 +896,7 @@ pub extern "C" fn vpm_face_enthalpy_dip(
 ) -> c_int {
     guard("vpm_face_enthalpy_dip", || {
         let p = arg(solver, "solver")?.coupler.particles();
-        let f = rust_vpm::dip::face_enthalpy_dip(
+        let f = rust_vpm::coupling::dip::face_enthalpy_dip(
             p,
             slice(x, n, "x")?,
             slice(y, n, "y")?,

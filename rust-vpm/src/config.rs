@@ -243,7 +243,7 @@ impl Default for CouplingOutputConfig {
     }
 }
 
-/// `[seeding]`: a seeding line and when to seed on it ([`crate::seeding::Seeder`]). The
+/// `[seeding]`: a seeding line and when to seed on it ([`crate::coupling::seeding::seeder::Seeder`]). The
 /// particles take the spacing h and core σ = h/β of `[particles]`; h should be u_ref Δt
 /// (Eq. 26) so that no vorticity slips past between two seedings.
 #[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
@@ -278,7 +278,7 @@ pub struct SeedingConfig {
     #[serde(default)]
     pub u_ref: Option<f64>,
     /// Divide the vorticity each new line solves for by Σ_{k≥0} exp(−k²h²/(2σ²)), the
-    /// overlap of the lines already seeded downstream (`crate::seeding::row_overlap`):
+    /// overlap of the lines already seeded downstream (`crate::coupling::seeding::strengths::row_overlap`):
     /// without it, in a steady stream at u_ref whose lines the mesh resolves, the particles
     /// settle at Σ_all/Σ_{k≥0} times the vorticity (1.67 at β = 0.5) and the mesh keeps the
     /// negative rest. Off by default.
@@ -289,7 +289,7 @@ pub struct SeedingConfig {
     /// mesh vorticity the first line has left (the same h, σ, overlap correction and
     /// transfer), for (d + 4σ)/h seedings after the first line last seeded, d the distance
     /// between the lines: what the first line under-seeds is taken up there
-    /// (`crate::seeding::Seeder`). None: one line.
+    /// (`crate::coupling::seeding::seeder::Seeder`). None: one line.
     #[serde(default)]
     pub second_line: Option<[[f64; 2]; 2]>,
 }
@@ -311,7 +311,7 @@ fn eight() -> usize {
 }
 
 fn default_dissipation() -> f64 {
-    crate::seeding::DEFAULT_DISSIPATION
+    crate::coupling::seeding::strengths::DEFAULT_DISSIPATION
 }
 
 fn one_radian() -> f64 {

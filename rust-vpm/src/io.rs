@@ -20,7 +20,7 @@ const PARTICLE_COLUMNS_DIP: [&str; 5] = ["x", "y", "gamma", "sigma", "h_dip"];
 const TARGET_COLUMNS: [&str; 2] = ["x", "y"];
 
 /// Read particles from CSV (header naming `x,y,gamma,sigma` in any order, and optionally
-/// `h_dip`, the enthalpy-dip strength of [`crate::dip`]) or `.npy` (float64, shape (N,4),
+/// `h_dip`, the enthalpy-dip strength of [`crate::coupling::dip`]) or `.npy` (float64, shape (N,4),
 /// columns x, y, gamma, sigma, C or Fortran order).
 pub fn read_particles(path: &Path) -> Result<Particles> {
     if !is_npy(path) && csv_header_has(path, "h_dip")? {

@@ -32,18 +32,16 @@
 pub mod bench;
 pub mod config;
 pub mod coupling;
-pub mod dip;
 pub mod error;
 pub mod io;
 pub mod lagrangian;
 pub mod particles;
 pub mod scene;
-pub mod seeding;
-pub mod split_velocity;
 pub mod velocity;
 
 pub use config::{CouplingConfig, SceneConfig};
-pub use coupling::{Coupler, CouplerState};
+pub use coupling::coupler::Coupler;
+pub use coupling::state::CouplerState;
 pub use error::{Result, VpmError};
 pub use lagrangian::diffusion::Diffusion;
 pub use lagrangian::integrate::{rk4_step, ExternalVelocity, FreeStream, NoExternal, Stepper};

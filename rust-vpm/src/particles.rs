@@ -1,6 +1,6 @@
 //! Vortex particles: position x (m), strength Γ (m²/s, counter-clockwise positive) and
 //! core radius σ (m) of the Gaussian blob of Eqs. 4–6, and a second strength q (J/kg·m²)
-//! for the enthalpy dip of the core (`crate::dip`; zero unless the particles came from an
+//! for the enthalpy dip of the core (`crate::coupling::dip`; zero unless the particles came from an
 //! analytic vortex of a coupled compressible solver). Stored as structure-of-arrays so the
 //! summation kernels stream through contiguous memory.
 
@@ -18,7 +18,7 @@ pub struct Particles {
     /// Gaussian core radius σ (m), Eq. 5.
     pub sigma: Vec<f64>,
     /// Enthalpy-dip strength q (J/kg·m²): ĥ(x) = Σ q_i ζ_σi(x − x_i), the homentropic
-    /// core's enthalpy dip carried with the vortex (`crate::dip`).
+    /// core's enthalpy dip carried with the vortex (`crate::coupling::dip`).
     pub h_dip: Vec<f64>,
 }
 

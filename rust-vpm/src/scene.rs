@@ -568,41 +568,4 @@ mod tests {
         let g: f64 = p.gamma[..n0].iter().sum();
         assert!((g - 0.99).abs() < 2e-3, "{g}");
     }
-
-    /// The blade–vortex-interaction case's particles (`cases/bvi-naca0012`, the file
-    /// itself): seeded as the coupled solver seeds them (`seed_vortices`, `Core::Exact`,
-    /// no viscous spread since μ = 0), their direct-sum velocity matches the analytic
-    /// Scully profile u_θ = Γr/(2π(r² + r_c²)) within 2% of its peak Γ/(4π r_c) for
-    /// r_c/2 ≤ r ≤ 5c, on rays at several angles to the lattice.
-    #[test]
-    fn scully_bvi_particles_match_the_analytic_profile() {
-        let text = include_str!("../../cases/bvi-naca0012/constant/vpmProperties.toml");
-        let cfg = crate::CouplingConfig::from_toml_str(text, Path::new("vpmProperties.toml")).unwrap();
-        assert_eq!(cfg.vortices.len(), 1);
-        let v = cfg.vortices[0];
-        assert_eq!(v.kind, VortexKind::Scully);
-        let rc = v.core_radius.unwrap();
-        let (h, sigma) = (cfg.particles.spacing, cfg.particles.sigma());
-        let s = seed_vortices(&cfg.vortices, h, sigma, 0.0, Core::Exact).unwrap();
-        let p = &s.particles;
-        let src = crate::velocity::direct::Sources::from_particles(p);
-        // Radii r_c/2 … 5 m (5c): uniform through the core, geometric outside.
-        let mut radii: Vec<f64> = (0..=60).map(|k| rc * (0.5 + 1.5 * k as f64 / 60.0)).collect();
-        radii.extend((1..=120).map(|k| 2.0 * rc * (5.0 / (2.0 * rc)).powf(k as f64 / 120.0)));
-        let peak = v.gamma.abs() / (4.0 * PI * rc);
-        let mut worst: f64 = 0.0;
-        for angle in [0.0, 0.3, PI / 4.0, 1.2, 2.5] {
-            let (c, sn) = (f64::cos(angle), f64::sin(angle));
-            let tx: Vec<f64> = radii.iter().map(|r| v.x + r * c).collect();
-            let ty: Vec<f64> = radii.iter().map(|r| v.y + r * sn).collect();
-            let uv = crate::velocity::direct::direct_sum(&src, &tx, &ty, false);
-            for (i, &r) in radii.iter().enumerate() {
-                let ut = -uv[2 * i] * sn + uv[2 * i + 1] * c;
-                let exact = v.gamma * r / (2.0 * PI * (r * r + rc * rc));
-                worst = worst.max((ut - exact).abs() / peak);
-            }
-        }
-        println!("{} particles, h = {h}, sigma = {sigma}: max |u_theta - exact| = {worst:.4} of the peak", p.len());
-        assert!(worst <= 0.02, "Scully particle velocity off by {worst:.4} of the peak (> 2%)");
-    }
 }

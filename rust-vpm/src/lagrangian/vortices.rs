@@ -153,7 +153,7 @@ pub enum Core {
     /// particle field and the vortex is left to the mesh, which smears it. Other models are
     /// seeded as with `Blurred` (their blur is O(σ²/r_c²); Eq. 32 would remove it).
     /// A compressible coupled solver's particles carry the core's enthalpy dip as well,
-    /// seeded on the same lattices by [`crate::dip::seed_vortex_dips`].
+    /// seeded on the same lattices by [`crate::coupling::dip::seed_vortex_dips`].
     Exact,
 }
 

@@ -1,29 +1,5 @@
-//! Seeding particles from CFD vorticity (§II.C.4, Eqs. 26–33): the building blocks.
-//!
-//! - [`spacing`]: h = u_ref Δt (Eq. 26), so that no vorticity crosses a seeding line
-//!   between two seedings.
-//! - [`SeedingLine`]: N = L/h particles along a straight line of any orientation (Eq. 27,
-//!   with the line's length L in place of y_max − y_min), σ = h/β (Eq. 28).
-//! - [`Idw`]: the vorticity at the particle centres from the CFD cell centres by inverse
-//!   distance weighting with power p (Eqs. 29–30; the paper uses p = 7), over the k nearest
-//!   cells found by an R*-tree, so the cost does not grow with the mesh.
-//! - [`line_strengths`]: the strengths Γ from A Γ = ω (Eqs. 32–33), A_ij = ζ_σ(x_j − x_i),
-//!   rather than Γ = ω h² (Eq. 31). With overlapping cores (β = 0.5 gives σ = 2h) A is
-//!   nearly singular: its alternating mode has eigenvalue ~1e-8 of the largest, so a plain
-//!   solve returns odd–even strengths. As the paper does, fourth-order dissipation is added:
-//!
-//!     (A + μ ζ_σ(0) D₄) Γ = ω,   D₄ = D₂ᵀD₂,  D₂ the second difference along the line,
-//!
-//!   where the dimensionless weight μ multiplies the kernel's peak ζ_σ(0) = 1/(2πσ²) so it
-//!   does not depend on units. D₄ is zero on linear strength profiles and 16 on the
-//!   alternating one. The dissipation leaves smooth strengths almost untouched and damps the
-//!   odd–even mode by a factor of ~16μ/λ_min. With the default μ = [`DEFAULT_DISSIPATION`]
-//!   (1e-3) the test below reproduces a Lamb–Oseen profile at the centres to 1e-5 of its
-//!   peak. Its strengths are as smooth as the exact deconvolved profile, and positive, even
-//!   with odd–even noise of 1e-6 of the peak in ω. At μ = 1e-4 that noise still showed as
-//!   ±0.3% odd–even tails; at μ = 0 it dominates.
-//!
-//! [`Seeder`] puts them together for a coupled solver (docs/coupling.md, "Seeding"):
+//! The seeding of a coupled solver, step after step, from the building blocks of
+//! [`super`] (docs/coupling.md, "Seeding"):
 //!
 //! - The vorticity seeded is the mesh's own, ω̃ = ∇×ũ: what the particles do not carry yet.
 //!   The solver then *transfers* it: ũ (and its stored old times) loses the velocity the new
@@ -47,136 +23,15 @@
 //!   its last transfer reached, has been carried past it at u_ref.
 
 use crate::config::SeedingConfig;
+use crate::coupling::seeding::idw::Idw;
+use crate::coupling::seeding::line::SeedingLine;
+use crate::coupling::seeding::strengths::{line_strengths, row_overlap};
 use crate::error::{Result, VpmError};
+use crate::velocity::evaluate::validate_targets;
 use crate::Particles;
-use nalgebra::{DMatrix, DVector};
 use rstar::primitives::GeomWithData;
 use rstar::RTree;
-use std::f64::consts::PI;
-
-/// Default weight μ of the fourth-order dissipation in [`line_strengths`].
-pub const DEFAULT_DISSIPATION: f64 = 1e-3;
-
-/// Particle spacing h = u_ref Δt (m) of Eq. 26.
-pub fn spacing(u_ref: f64, dt: f64) -> Result<f64> {
-    let h = u_ref * dt;
-    if !(h.is_finite() && h > 0.0) {
-        return Err(VpmError::InvalidOption {
-            name: "seeding spacing",
-            value: format!("u_ref = {u_ref}, dt = {dt}"),
-            reason: "u_ref·dt must be finite and > 0".into(),
-        });
-    }
-    Ok(h)
-}
-
-/// A straight seeding line from `a` to `b` (m).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SeedingLine {
-    pub a: (f64, f64),
-    pub b: (f64, f64),
-}
-
-impl SeedingLine {
-    /// Centres of N = max(1, round(L/h)) equal pieces of the line (Eq. 27), and the actual
-    /// spacing L/N (m).
-    pub fn points(&self, h: f64) -> Result<(Vec<f64>, Vec<f64>, f64)> {
-        let (dx, dy) = (self.b.0 - self.a.0, self.b.1 - self.a.1);
-        let length = dx.hypot(dy);
-        if !(length.is_finite() && length > 0.0) {
-            return Err(VpmError::InvalidOption {
-                name: "seeding line",
-                value: format!("{:?} -> {:?}", self.a, self.b),
-                reason: "the line must have a finite, non-zero length".into(),
-            });
-        }
-        if !(h.is_finite() && h > 0.0) {
-            return Err(VpmError::InvalidOption {
-                name: "seeding spacing",
-                value: h.to_string(),
-                reason: "must be finite and > 0".into(),
-            });
-        }
-        let n = ((length / h).round() as usize).max(1);
-        let (x, y) = (0..n)
-            .map(|k| {
-                let s = (k as f64 + 0.5) / n as f64;
-                (self.a.0 + s * dx, self.a.1 + s * dy)
-            })
-            .unzip();
-        Ok((x, y, length / n as f64))
-    }
-}
-
-/// Inverse-distance weighting of values given at scattered points (Eqs. 29–30).
-#[derive(Debug, Clone)]
-pub struct Idw {
-    tree: RTree<GeomWithData<[f64; 2], u32>>,
-    values: Vec<f64>,
-    power: f64,
-    neighbours: usize,
-}
-
-impl Idw {
-    /// Values `w` at points (x, y) (CFD cell centres), weights d^(−power) over the
-    /// `neighbours` nearest points.
-    pub fn new(x: &[f64], y: &[f64], w: &[f64], power: f64, neighbours: usize) -> Result<Self> {
-        for (what, len) in [("y", y.len()), ("values", w.len())] {
-            if len != x.len() {
-                return Err(VpmError::LengthMismatch { what, got: len, expected: x.len() });
-            }
-        }
-        crate::velocity::evaluate::validate_targets(x, y)?;
-        if let Some(i) = w.iter().position(|v| !v.is_finite()) {
-            return Err(VpmError::InvalidTarget { index: i, field: "value", value: w[i] });
-        }
-        if !(power.is_finite() && power > 0.0) || neighbours == 0 || x.is_empty() {
-            return Err(VpmError::InvalidOption {
-                name: "inverse distance weighting",
-                value: format!("power {power}, {neighbours} neighbours, {} points", x.len()),
-                reason: "needs power > 0, at least one neighbour and one point".into(),
-            });
-        }
-        let points = x
-            .iter()
-            .zip(y)
-            .enumerate()
-            .map(|(i, (&xi, &yi))| GeomWithData::new([xi, yi], u32::try_from(i).expect("more than u32::MAX points")))
-            .collect();
-        Ok(Idw { tree: RTree::bulk_load(points), values: w.to_vec(), power, neighbours })
-    }
-
-    /// The weighted value at (x, y): the value of a coincident point if there is one.
-    pub fn at(&self, x: f64, y: f64) -> f64 {
-        let (mut num, mut den) = (0.0, 0.0);
-        for p in self.tree.nearest_neighbor_iter(&[x, y]).take(self.neighbours) {
-            let [px, py] = *p.geom();
-            let d2 = (x - px) * (x - px) + (y - py) * (y - py);
-            let value = self.values[p.data as usize];
-            if d2 == 0.0 {
-                return value;
-            }
-            let s = d2.powf(-0.5 * self.power);
-            num += s * value;
-            den += s;
-        }
-        num / den
-    }
-}
-
-impl Idw {
-    /// Replace the values (same points, same order).
-    pub fn set_values(&mut self, w: &[f64]) -> Result<()> {
-        if w.len() != self.values.len() {
-            return Err(VpmError::LengthMismatch { what: "values", got: w.len(), expected: self.values.len() });
-        }
-        if let Some(i) = w.iter().position(|v| !v.is_finite()) {
-            return Err(VpmError::InvalidTarget { index: i, field: "value", value: w[i] });
-        }
-        self.values.copy_from_slice(w);
-        Ok(())
-    }
-}
+use std::ops::Range;
 
 /// Seeding particles on a line from the mesh vorticity, step after step (module notes).
 #[derive(Debug, Clone)]
@@ -187,7 +42,7 @@ pub struct Seeder {
     x: Vec<f64>,
     y: Vec<f64>,
     /// The points of each line in `x`, `y`: the first line's, then the second's.
-    lines: Vec<std::ops::Range<usize>>,
+    lines: Vec<Range<usize>>,
     /// The second line seeds for this many attempts after the first line last seeded:
     /// ⌈(d + 4σ)/h⌉, d the distance between the lines (0 without a second line).
     second_window: usize,
@@ -208,17 +63,6 @@ pub struct Seeder {
     overlap: f64,
 }
 
-/// Σ_{k≥0} exp(−k²h²/(2σ²)): at a point of a new seeding line, the field of that line and
-/// of the lines seeded before it (k h downstream in a stream at u_ref), per unit of the
-/// line's own. A steady stream of vorticity ω crossing the line is carried exactly
-/// (Γ = ω h²) when each line solves A Γ = ω̃ / row_overlap: ω̃ at the line is then
-/// ω (1 − (Σ₀ − 1)/Σ_all), and Σ_all = 2Σ₀ − 1 (lines on both sides) gives Γ = ω h².
-/// Without the division the particles settle at Σ_all/Σ₀ ω and the mesh at the negative
-/// difference (the transfer removes every line's field from ω̃ everywhere).
-pub fn row_overlap(h: f64, sigma: f64) -> f64 {
-    (0..200).map(|k| (-((k as f64 * h).powi(2)) / (2.0 * sigma * sigma)).exp()).take_while(|&c| c > 1e-16).sum()
-}
-
 impl Seeder {
     /// A seeder for particles of spacing `h` and core `sigma` (m) on a mesh whose cell
     /// centres are (`cells_x`, `cells_y`) with sizes `cell_size` (m, e.g. √(V/depth) in 2D).
@@ -237,71 +81,8 @@ impl Seeder {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: cells_x.len() });
             }
         }
-        let [[x0, y0], [x1, y1]] = config.line;
-        let (mut x, mut y, _) = SeedingLine { a: (x0, y0), b: (x1, y1) }.points(h)?;
-        let mut lines = vec![0..x.len()];
-        let mut second_window = 0;
-        if let Some(l2 @ [[a0, b0], [a1, b1]]) = config.second_line {
-            // distances of its end points from the first line (through (x0, y0), (x1, y1))
-            let (tx, ty, len) = (x1 - x0, y1 - y0, (x1 - x0).hypot(y1 - y0));
-            let dist = |px: f64, py: f64| ((px - x0) * ty - (py - y0) * tx).abs() / len;
-            let (da, db) = (dist(a0, b0), dist(a1, b1));
-            if (da - db).abs() > 0.01 * h || da < h {
-                return Err(VpmError::InvalidOption {
-                    name: "seeding second_line",
-                    value: format!("{l2:?}"),
-                    reason: format!(
-                        "must be parallel to the first line and at least h = {h:e} m from it (its ends are {da:e} \
-                         and {db:e} m from it)"
-                    ),
-                });
-            }
-            second_window = ((da + 4.0 * sigma) / h - 1e-9).ceil() as usize;
-            let (x2, y2, _) = SeedingLine { a: (a0, b0), b: (a1, b1) }.points(h)?;
-            lines.push(x.len()..x.len() + x2.len());
-            x.extend(x2);
-            y.extend(y2);
-        }
-        crate::velocity::evaluate::validate_targets(cells_x, cells_y)?;
-        if cells_x.is_empty() {
-            return Err(VpmError::InvalidOption {
-                name: "seeding line",
-                value: format!("{:?}", config.line),
-                reason: "the mesh has no cells".into(),
-            });
-        }
-        let all: RTree<GeomWithData<[f64; 2], u32>> = RTree::bulk_load(
-            cells_x
-                .iter()
-                .zip(cells_y)
-                .enumerate()
-                .map(|(i, (&cx, &cy))| GeomWithData::new([cx, cy], u32::try_from(i).expect("more than u32::MAX cells")))
-                .collect(),
-        );
-        let mut band = Vec::with_capacity(x.len() * config.neighbours);
-        for (k, (&px, &py)) in x.iter().zip(&y).enumerate() {
-            let mut near = all.nearest_neighbor_iter(&[px, py]).take(config.neighbours).peekable();
-            let first = near.peek().expect("a non-empty tree has a nearest point");
-            let [cx, cy] = *first.geom();
-            let (d, size) = ((px - cx).hypot(py - cy), cell_size[first.data as usize]);
-            if d > size || d.is_nan() {
-                let (name, line, k) = match config.second_line {
-                    Some(l2) if k >= lines[0].end => ("seeding second_line", l2, k - lines[0].end),
-                    _ => ("seeding line", config.line, k),
-                };
-                return Err(VpmError::InvalidOption {
-                    name,
-                    value: format!("{line:?}"),
-                    reason: format!(
-                        "its point {k} at ({px:.6}, {py:.6}) is outside the mesh (nearest cell centre {d:.3e} m away, \
-                         cell size {size:.3e} m)"
-                    ),
-                });
-            }
-            band.extend(near.map(|p| p.data as usize));
-        }
-        band.sort_unstable();
-        band.dedup();
+        let Candidates { x, y, lines, second_window } = candidate_points(&config, h, sigma)?;
+        let band = nearest_cells(&config, &x, &y, lines[0].end, cells_x, cells_y, cell_size)?;
         let bx: Vec<f64> = band.iter().map(|&i| cells_x[i]).collect();
         let by: Vec<f64> = band.iter().map(|&i| cells_y[i]).collect();
         let idw = Idw::new(&bx, &by, &vec![0.0; band.len()], config.idw_power, config.neighbours)?;
@@ -449,7 +230,7 @@ impl Seeder {
     }
 
     /// Fill in the seeder's part of a restart state.
-    pub fn save(&self, s: &mut crate::coupling::CouplerState) {
+    pub fn save(&self, s: &mut crate::coupling::state::CouplerState) {
         s.seeding_peak = self.peak;
         s.seeding_attempts = self.attempts;
         s.seeded_total = self.seeded_total;
@@ -458,7 +239,7 @@ impl Seeder {
     }
 
     /// Take up the seeder's part of a restart state.
-    pub fn restore(&mut self, s: &crate::coupling::CouplerState) {
+    pub fn restore(&mut self, s: &crate::coupling::state::CouplerState) {
         self.peak = s.seeding_peak;
         self.attempts = s.seeding_attempts;
         self.seeded_total = s.seeded_total;
@@ -467,50 +248,102 @@ impl Seeder {
     }
 }
 
-/// Strengths Γ (m²/s) of particles of core `sigma` (m) at (x, y), in order along a
-/// seeding line, whose field reproduces the vorticity `omega` (1/s) at their centres:
-/// (A + μ ζ_σ(0) D₄) Γ = ω (module notes), μ = `dissipation` ≥ 0.
-pub fn line_strengths(x: &[f64], y: &[f64], sigma: f64, omega: &[f64], dissipation: f64) -> Result<Vec<f64>> {
-    let n = x.len();
-    for (what, len) in [("y", y.len()), ("omega", omega.len())] {
-        if len != n {
-            return Err(VpmError::LengthMismatch { what, got: len, expected: n });
+/// The candidate particle centres of a seeder's lines.
+struct Candidates {
+    /// Centres (m) on the seeding line at spacing h, then on its `second_line` if any.
+    x: Vec<f64>,
+    y: Vec<f64>,
+    /// The range of each line in `x`, `y`.
+    lines: Vec<Range<usize>>,
+    /// The second line's window ⌈(d + 4σ)/h⌉, d the distance between the lines (0 without one).
+    second_window: usize,
+}
+
+/// The [`Candidates`] of `config`'s lines at spacing `h` for cores `sigma`.
+fn candidate_points(config: &SeedingConfig, h: f64, sigma: f64) -> Result<Candidates> {
+    let [[x0, y0], [x1, y1]] = config.line;
+    let (mut x, mut y, _) = SeedingLine { a: (x0, y0), b: (x1, y1) }.points(h)?;
+    let mut lines = Vec::with_capacity(2);
+    lines.push(0..x.len());
+    let mut second_window = 0;
+    if let Some(l2 @ [[a0, b0], [a1, b1]]) = config.second_line {
+        // distances of its end points from the first line (through (x0, y0), (x1, y1))
+        let (tx, ty, len) = (x1 - x0, y1 - y0, (x1 - x0).hypot(y1 - y0));
+        let dist = |px: f64, py: f64| ((px - x0) * ty - (py - y0) * tx).abs() / len;
+        let (da, db) = (dist(a0, b0), dist(a1, b1));
+        if (da - db).abs() > 0.01 * h || da < h {
+            return Err(VpmError::InvalidOption {
+                name: "seeding second_line",
+                value: format!("{l2:?}"),
+                reason: format!(
+                    "must be parallel to the first line and at least h = {h:e} m from it (its ends are {da:e} \
+                     and {db:e} m from it)"
+                ),
+            });
         }
+        second_window = ((da + 4.0 * sigma) / h - 1e-9).ceil() as usize;
+        let (x2, y2, _) = SeedingLine { a: (a0, b0), b: (a1, b1) }.points(h)?;
+        lines.push(x.len()..x.len() + x2.len());
+        x.extend(x2);
+        y.extend(y2);
     }
-    if !(sigma.is_finite() && sigma > 0.0 && dissipation.is_finite() && dissipation >= 0.0) {
+    Ok(Candidates { x, y, lines, second_window })
+}
+
+/// The cells read by a seeder with candidate centres (x, y) (those from `second_start` on
+/// on the second line): the `config.neighbours` nearest cell centres of each, sorted and
+/// without repeats. A centre farther than its nearest cell's size from that cell's centre
+/// is outside the mesh: an error naming it.
+fn nearest_cells(
+    config: &SeedingConfig,
+    x: &[f64],
+    y: &[f64],
+    second_start: usize,
+    cells_x: &[f64],
+    cells_y: &[f64],
+    cell_size: &[f64],
+) -> Result<Vec<usize>> {
+    validate_targets(cells_x, cells_y)?;
+    if cells_x.is_empty() {
         return Err(VpmError::InvalidOption {
-            name: "line strengths",
-            value: format!("sigma {sigma}, dissipation {dissipation}"),
-            reason: "needs sigma > 0 and dissipation >= 0".into(),
+            name: "seeding line",
+            value: format!("{:?}", config.line),
+            reason: "the mesh has no cells".into(),
         });
     }
-    let zeta0 = 1.0 / (2.0 * PI * sigma * sigma);
-    let inv2s2 = 0.5 / (sigma * sigma);
-    let mut a = DMatrix::from_fn(n, n, |i, j| {
-        let (dx, dy) = (x[j] - x[i], y[j] - y[i]);
-        zeta0 * (-(dx * dx + dy * dy) * inv2s2).exp()
-    });
-    // D₄ = D₂ᵀD₂ with D₂ the (n − 2) × n second-difference matrix.
-    let w = dissipation * zeta0;
-    for r in 0..n.saturating_sub(2) {
-        let row = [(r, 1.0), (r + 1, -2.0), (r + 2, 1.0)];
-        for &(i, ci) in &row {
-            for &(j, cj) in &row {
-                a[(i, j)] += w * ci * cj;
-            }
+    let all: RTree<GeomWithData<[f64; 2], u32>> = RTree::bulk_load(
+        cells_x
+            .iter()
+            .zip(cells_y)
+            .enumerate()
+            .map(|(i, (&cx, &cy))| GeomWithData::new([cx, cy], u32::try_from(i).expect("more than u32::MAX cells")))
+            .collect(),
+    );
+    let mut band = Vec::with_capacity(x.len() * config.neighbours);
+    for (k, (&px, &py)) in x.iter().zip(y).enumerate() {
+        let mut near = all.nearest_neighbor_iter(&[px, py]).take(config.neighbours).peekable();
+        let first = near.peek().expect("a non-empty tree has a nearest point");
+        let [cx, cy] = *first.geom();
+        let (d, size) = ((px - cx).hypot(py - cy), cell_size[first.data as usize]);
+        if d > size || d.is_nan() {
+            let (name, line, k) = match config.second_line {
+                Some(l2) if k >= second_start => ("seeding second_line", l2, k - second_start),
+                _ => ("seeding line", config.line, k),
+            };
+            return Err(VpmError::InvalidOption {
+                name,
+                value: format!("{line:?}"),
+                reason: format!(
+                    "its point {k} at ({px:.6}, {py:.6}) is outside the mesh (nearest cell centre {d:.3e} m away, \
+                     cell size {size:.3e} m)"
+                ),
+            });
         }
+        band.extend(near.map(|p| p.data as usize));
     }
-    let rhs = DVector::from_column_slice(omega);
-    let solved = a.clone().cholesky().map(|c| c.solve(&rhs)).or_else(|| a.lu().solve(&rhs));
-    let gamma = solved.ok_or_else(|| VpmError::InvalidOption {
-        name: "line strengths",
-        value: format!("{n} particles, sigma {sigma}, dissipation {dissipation}"),
-        reason: "the system is singular: raise the dissipation".into(),
-    })?;
-    if let Some(i) = gamma.iter().position(|g| !g.is_finite()) {
-        return Err(VpmError::InvalidParticle { index: i, field: "gamma", value: gamma[i], reason: "not finite" });
-    }
-    Ok(gamma.iter().copied().collect())
+    band.sort_unstable();
+    band.dedup();
+    Ok(band)
 }
 
 #[cfg(test)]
@@ -518,91 +351,7 @@ mod tests {
     use super::*;
     use crate::lagrangian::vortices::lamb_oseen_vorticity;
     use crate::lagrangian::vorticity::vorticity_at;
-    use crate::Particles;
-
-    #[test]
-    fn spacing_and_line_points() {
-        assert_eq!(spacing(2.0, 0.01).unwrap(), 0.02);
-        assert!(spacing(1.0, -0.1).is_err());
-        let line = SeedingLine { a: (1.0, -0.5), b: (1.0, 0.5) };
-        let (x, y, h) = line.points(0.1).unwrap();
-        assert_eq!(x.len(), 10);
-        assert!((h - 0.1).abs() < 1e-15 && x.iter().all(|&v| v == 1.0));
-        assert!((y[0] + 0.45).abs() < 1e-15 && (y[9] - 0.45).abs() < 1e-15);
-        // Any orientation: a diagonal line keeps the spacing along itself.
-        let (x, y, h) = SeedingLine { a: (0.0, 0.0), b: (0.3, 0.4) }.points(0.05).unwrap();
-        assert_eq!(x.len(), 10);
-        assert!(((x[1] - x[0]).hypot(y[1] - y[0]) - h).abs() < 1e-15);
-    }
-
-    /// IDW gives node values at nodes and converges to a smooth field as the cloud refines.
-    #[test]
-    fn idw_reproduces_a_smooth_field() {
-        let field = |x: f64, y: f64| lamb_oseen_vorticity(0.5, 0.01, x * x + y * y);
-        let error = |h: f64| {
-            let n = (1.0 / h) as i32;
-            let (mut x, mut y, mut w) = (vec![], vec![], vec![]);
-            for i in -n..=n {
-                for j in -n..=n {
-                    let (a, b) = ((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
-                    x.push(a);
-                    y.push(b);
-                    w.push(field(a, b));
-                }
-            }
-            let idw = Idw::new(&x, &y, &w, 7.0, 8).unwrap();
-            assert_eq!(idw.at(x[5], y[5]), w[5]);
-            let probes: Vec<(f64, f64)> = (0..50).map(|k| (-0.3 + 0.012 * k as f64, 0.013 * k as f64 - 0.2)).collect();
-            let peak = field(0.0, 0.0);
-            probes.iter().map(|&(a, b)| (idw.at(a, b) - field(a, b)).abs() / peak).fold(0.0, f64::max)
-        };
-        let (coarse, fine) = (error(0.05), error(0.0125));
-        assert!(fine < 0.35 * coarse, "IDW error {coarse:.3e} -> {fine:.3e} on refining 4x");
-        assert!(fine < 0.05, "IDW error {fine:.3e} of the peak on h = r_c/8");
-    }
-
-    /// Across a Lamb–Oseen core with β = 0.5 (σ = 2h): the dissipated solve reproduces ω at
-    /// the particle centres to 1e-4 of the peak with smooth strengths, where the plain solve
-    /// of a slightly noisy ω (1e-6 of the peak, less than any CFD interpolation) returns
-    /// strengths dominated by the odd–even mode.
-    #[test]
-    fn line_strengths_reproduce_the_vorticity_smoothly() {
-        let (gamma, rc2) = (0.5, 0.01);
-        let line = SeedingLine { a: (0.0, -0.4), b: (0.0, 0.4) };
-        let h = 0.02;
-        let sigma = h / 0.5;
-        let (x, y, h) = line.points(h).unwrap();
-        let peak = lamb_oseen_vorticity(gamma, rc2, 0.0);
-        let omega: Vec<f64> = y
-            .iter()
-            .enumerate()
-            .map(|(k, &b)| lamb_oseen_vorticity(gamma, rc2, b * b) + peak * 1e-6 * if k % 2 == 0 { 1.0 } else { -1.0 })
-            .collect();
-        let roughness = |g: &[f64]| {
-            let second: f64 = g.windows(3).map(|w| (w[0] - 2.0 * w[1] + w[2]).powi(2)).sum();
-            (second / g.iter().map(|v| v * v).sum::<f64>()).sqrt()
-        };
-        let smooth = line_strengths(&x, &y, sigma, &omega, DEFAULT_DISSIPATION).unwrap();
-        let p = Particles::from_columns(x.clone(), y.clone(), smooth.clone(), vec![sigma; x.len()]).unwrap();
-        let back = vorticity_at(&p, &x, &y, 1e-12).unwrap();
-        let worst = back.iter().zip(&omega).map(|(a, b)| (a - b).abs() / peak).fold(0.0, f64::max);
-        // Measured: 9.5e-6 of the peak.
-        assert!(worst < 1e-4, "dissipated solve reproduces ω to {worst:.3e} of the peak");
-        let plain = line_strengths(&x, &y, sigma, &omega, 0.0).unwrap();
-        let (rs, rp) = (roughness(&smooth), roughness(&plain));
-        // The exact answer along the line is the Gaussian deconvolved by the cores, of
-        // variance r_c²/2 − σ²: as smooth as that, and no smoother.
-        let s2 = rc2 / 2.0 - sigma * sigma;
-        let exact: Vec<f64> = y.iter().map(|b| (-b * b / (2.0 * s2)).exp()).collect();
-        let re = roughness(&exact);
-        assert!(rs < 1.2 * re, "dissipated strengths roughness {rs:.3e}, exact profile {re:.3e}");
-        assert!(rp > 10.0 * rs, "plain solve roughness {rp:.3e} vs dissipated {rs:.3e}");
-        // No sign changes from ringing: the strengths stay (numerically) non-negative.
-        let g_max = smooth.iter().cloned().fold(0.0, f64::max);
-        let g_min = smooth.iter().cloned().fold(f64::INFINITY, f64::min);
-        assert!(g_min > -1e-3 * g_max, "negative strengths of a positive vortex: {g_min:e} vs {g_max:e}: {smooth:?}");
-        assert!((h - 0.02).abs() < 1e-15);
-    }
+    use std::f64::consts::PI;
 
     /// A uniform Cartesian "mesh" of cell centres over [x0, x1] × [y0, y1], spacing d.
     fn grid(x0: f64, x1: f64, y0: f64, y1: f64, d: f64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
@@ -617,14 +366,6 @@ mod tests {
         }
         let n = cx.len();
         (cx, cy, vec![d; n])
-    }
-
-    /// Σ_{k≥0} exp(−k²β²/2): 3.0 at β = 0.5 (σ = 2h), 1.75 at β = 1; 1 without overlap.
-    #[test]
-    fn row_overlap_sums_the_lines_downstream() {
-        assert!((row_overlap(0.01, 0.02) - 3.0066).abs() < 1e-3, "{}", row_overlap(0.01, 0.02));
-        assert!((row_overlap(0.02, 0.02) - 1.7535).abs() < 1e-3);
-        assert!((row_overlap(1.0, 0.01) - 1.0).abs() < 1e-12);
     }
 
     fn config(line: [[f64; 2]; 2]) -> SeedingConfig {
@@ -752,7 +493,7 @@ mod tests {
         // and again once the first line seeds again
         assert_eq!(sd.seed(&field(1.0)).unwrap().len(), 100);
         // the window survives a restart
-        let mut state = crate::coupling::CouplerState::default();
+        let mut state = crate::coupling::state::CouplerState::default();
         sd.save(&mut state);
         let mut again = Seeder::new(cfg, h, sigma, &cx, &cy, &size).unwrap();
         again.restore(&state);

@@ -1,67 +1,23 @@
 //! The particle side of a coupled split-velocity solver: the particles, their motion with
 //! the total local velocity (Eq. 7 with u_ext = ũ from the mesh), PSE diffusion with the
-//! CFD's viscosity (Eq. 8), remeshing onto the seeding lattice ([`crate::lagrangian::remesh`]), and the
-//! removal of particles that leave the mesh.
+//! CFD's viscosity (Eq. 8), remeshing onto the seeding lattice
+//! ([`crate::lagrangian::remesh`]), and the removal of particles that leave the mesh.
 //!
 //! The CFD code owns time: it calls [`Coupler::advance`] once per time step with a sampler
-//! of ũ, then evaluates û and the sources at its points ([`crate::split_velocity`]).
+//! of ũ, then evaluates û and the sources at its points ([`crate::coupling::sources`]).
 
 use crate::config::CouplingConfig;
-use crate::dip;
+use crate::coupling::dip;
+use crate::coupling::sources::ParticleRates;
+use crate::coupling::state::CouplerState;
 use crate::error::{Result, VpmError};
 use crate::lagrangian::diffusion::Diffusion;
 use crate::lagrangian::integrate::{ExternalVelocity, Stepper};
 use crate::lagrangian::remesh::{Lattice, Schedule};
 use crate::lagrangian::vortices::{seed_vortices, Core};
-use crate::split_velocity::ParticleRates;
+use crate::velocity::evaluate::induce_self;
 use crate::velocity::options::EvalOptions;
-use crate::{induce_self, Particles};
-use std::path::Path;
-
-/// What a restart needs besides the particles and the CFD fields, so that it reproduces the
-/// uninterrupted run: the remeshing clock, the counters and the seeder's running peak.
-/// Written as `<time>/uniform/vpmState.toml` beside `vpmParticles.csv`.
-#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CouplerState {
-    /// Rotation (rad) accumulated since the last remesh.
-    pub turned: f64,
-    pub remeshes: usize,
-    pub removed: usize,
-    /// The seeder's running peak |ω̃| (1/s) and counters (zero without seeding).
-    #[serde(default)]
-    pub seeding_peak: f64,
-    #[serde(default)]
-    pub seeding_attempts: usize,
-    #[serde(default)]
-    pub seeded_total: usize,
-    #[serde(default)]
-    pub seeded_gamma: f64,
-    /// The seeding attempt (1, 2, …) at which the first line last seeded, 0 if never: the
-    /// second line's window ([`crate::config::SeedingConfig::second_line`]).
-    #[serde(default)]
-    pub seeding_first_last: usize,
-}
-
-impl CouplerState {
-    /// Write as TOML, atomically (a temporary file renamed).
-    pub fn write(&self, path: &Path) -> Result<()> {
-        let text =
-            toml::to_string(self).map_err(|e| VpmError::Format { path: path.to_path_buf(), message: e.to_string() })?;
-        let tmp = path.with_extension("toml.tmp");
-        std::fs::write(&tmp, text).map_err(|e| VpmError::io(&tmp, e))?;
-        std::fs::rename(&tmp, path).map_err(|e| VpmError::io(path, e))
-    }
-
-    /// Read a file written by [`CouplerState::write`].
-    pub fn read(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path).map_err(|e| VpmError::io(path, e))?;
-        toml::from_str(&text).map_err(|e| {
-            let (line, column) = e.span().map_or((1, 1), |s| crate::config::line_column(&text, s.start));
-            VpmError::Parse { path: path.to_path_buf(), line, column, message: e.message().to_string() }
-        })
-    }
-}
+use crate::Particles;
 
 /// Particles of a coupled solver and how they move.
 #[derive(Debug, Clone)]
@@ -286,9 +242,11 @@ impl Coupler {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lagrangian::vortices::lamb_oseen_velocity;
+    use crate::lagrangian::vortices::{lamb_oseen_velocity, VortexKind};
+    use crate::velocity::direct::{direct_sum, Sources};
     use crate::velocity::evaluate::induce;
     use crate::FreeStream;
+    use std::f64::consts::PI;
     use std::path::Path;
 
     const CASE: &str = "[particles]\nspacing = 0.02\noverlap = 1.0\n[fmm]\ntol = 1e-8\n[free_stream]\nu = 1.0\n\
@@ -350,5 +308,42 @@ mod tests {
         assert_eq!(c.removed_total(), gone);
         assert!(c.particles().x.iter().all(|&x| x < 0.1));
         assert!(c.particles().total_circulation() < g0);
+    }
+
+    /// The blade–vortex-interaction case's particles (`cases/bvi-naca0012`, the file
+    /// itself): seeded as the coupled solver seeds them (`seed_vortices`, `Core::Exact`,
+    /// no viscous spread since μ = 0), their direct-sum velocity matches the analytic
+    /// Scully profile u_θ = Γr/(2π(r² + r_c²)) within 2% of its peak Γ/(4π r_c) for
+    /// r_c/2 ≤ r ≤ 5c, on rays at several angles to the lattice.
+    #[test]
+    fn scully_bvi_particles_match_the_analytic_profile() {
+        let text = include_str!("../../../cases/bvi-naca0012/constant/vpmProperties.toml");
+        let cfg = CouplingConfig::from_toml_str(text, Path::new("vpmProperties.toml")).unwrap();
+        assert_eq!(cfg.vortices.len(), 1);
+        let v = cfg.vortices[0];
+        assert_eq!(v.kind, VortexKind::Scully);
+        let rc = v.core_radius.unwrap();
+        let (h, sigma) = (cfg.particles.spacing, cfg.particles.sigma());
+        let s = seed_vortices(&cfg.vortices, h, sigma, 0.0, Core::Exact).unwrap();
+        let p = &s.particles;
+        let src = Sources::from_particles(p);
+        // Radii r_c/2 … 5 m (5c): uniform through the core, geometric outside.
+        let mut radii: Vec<f64> = (0..=60).map(|k| rc * (0.5 + 1.5 * k as f64 / 60.0)).collect();
+        radii.extend((1..=120).map(|k| 2.0 * rc * (5.0 / (2.0 * rc)).powf(k as f64 / 120.0)));
+        let peak = v.gamma.abs() / (4.0 * PI * rc);
+        let mut worst: f64 = 0.0;
+        for angle in [0.0, 0.3, PI / 4.0, 1.2, 2.5] {
+            let (c, sn) = (f64::cos(angle), f64::sin(angle));
+            let tx: Vec<f64> = radii.iter().map(|r| v.x + r * c).collect();
+            let ty: Vec<f64> = radii.iter().map(|r| v.y + r * sn).collect();
+            let uv = direct_sum(&src, &tx, &ty, false);
+            for (i, &r) in radii.iter().enumerate() {
+                let ut = -uv[2 * i] * sn + uv[2 * i + 1] * c;
+                let exact = v.gamma * r / (2.0 * PI * (r * r + rc * rc));
+                worst = worst.max((ut - exact).abs() / peak);
+            }
+        }
+        println!("{} particles, h = {h}, sigma = {sigma}: max |u_theta - exact| = {worst:.4} of the peak", p.len());
+        assert!(worst <= 0.02, "Scully particle velocity off by {worst:.4} of the peak (> 2%)");
     }
 }

@@ -1,0 +1,11 @@
+//! The coupling to a CFD solver by velocity splitting, u = ũ + û (Eq. 10): the particles
+//! of the coupled solver and their motion ([`coupler`]), the split-velocity sources on the
+//! mesh ([`sources`]), the seeding of particles from the mesh vorticity ([`seeding`]), the
+//! core's enthalpy dip carried by the particles ([`dip`]) and the restart state
+//! ([`state`]).
+
+pub mod coupler;
+pub mod dip;
+pub mod seeding;
+pub mod sources;
+pub mod state;

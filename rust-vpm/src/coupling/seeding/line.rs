@@ -1,0 +1,76 @@
+//! Where particles are seeded: the spacing h = u_ref Δt (Eq. 26) and N = L/h particle
+//! centres along a straight line of any orientation (Eq. 27, with the line's length L in
+//! place of y_max − y_min); their cores are σ = h/β (Eq. 28).
+
+use crate::error::{Result, VpmError};
+
+/// Particle spacing h = u_ref Δt (m) of Eq. 26.
+pub fn spacing(u_ref: f64, dt: f64) -> Result<f64> {
+    let h = u_ref * dt;
+    if !(h.is_finite() && h > 0.0) {
+        return Err(VpmError::InvalidOption {
+            name: "seeding spacing",
+            value: format!("u_ref = {u_ref}, dt = {dt}"),
+            reason: "u_ref·dt must be finite and > 0".into(),
+        });
+    }
+    Ok(h)
+}
+
+/// A straight seeding line from `a` to `b` (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SeedingLine {
+    pub a: (f64, f64),
+    pub b: (f64, f64),
+}
+
+impl SeedingLine {
+    /// Centres of N = max(1, round(L/h)) equal pieces of the line (Eq. 27), and the actual
+    /// spacing L/N (m).
+    pub fn points(&self, h: f64) -> Result<(Vec<f64>, Vec<f64>, f64)> {
+        let (dx, dy) = (self.b.0 - self.a.0, self.b.1 - self.a.1);
+        let length = dx.hypot(dy);
+        if !(length.is_finite() && length > 0.0) {
+            return Err(VpmError::InvalidOption {
+                name: "seeding line",
+                value: format!("{:?} -> {:?}", self.a, self.b),
+                reason: "the line must have a finite, non-zero length".into(),
+            });
+        }
+        if !(h.is_finite() && h > 0.0) {
+            return Err(VpmError::InvalidOption {
+                name: "seeding spacing",
+                value: h.to_string(),
+                reason: "must be finite and > 0".into(),
+            });
+        }
+        let n = ((length / h).round() as usize).max(1);
+        let (x, y) = (0..n)
+            .map(|k| {
+                let s = (k as f64 + 0.5) / n as f64;
+                (self.a.0 + s * dx, self.a.1 + s * dy)
+            })
+            .unzip();
+        Ok((x, y, length / n as f64))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spacing_and_line_points() {
+        assert_eq!(spacing(2.0, 0.01).unwrap(), 0.02);
+        assert!(spacing(1.0, -0.1).is_err());
+        let line = SeedingLine { a: (1.0, -0.5), b: (1.0, 0.5) };
+        let (x, y, h) = line.points(0.1).unwrap();
+        assert_eq!(x.len(), 10);
+        assert!((h - 0.1).abs() < 1e-15 && x.iter().all(|&v| v == 1.0));
+        assert!((y[0] + 0.45).abs() < 1e-15 && (y[9] - 0.45).abs() < 1e-15);
+        // Any orientation: a diagonal line keeps the spacing along itself.
+        let (x, y, h) = SeedingLine { a: (0.0, 0.0), b: (0.3, 0.4) }.points(0.05).unwrap();
+        assert_eq!(x.len(), 10);
+        assert!(((x[1] - x[0]).hypot(y[1] - y[0]) - h).abs() < 1e-15);
+    }
+}

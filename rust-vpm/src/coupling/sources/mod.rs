@@ -1,0 +1,58 @@
+//! Split-velocity sources (Eqs. 13–15, 20–25) at fixed points of a CFD mesh.
+//!
+//! With u = ũ + û (Eq. 10) and û the particle velocity, the incompressible momentum
+//! equation for ũ per unit mass reads
+//!
+//!   ∂ũ/∂t + ∇·((ũ + û) ũ) = −∇p + ν∇²ũ + f,   f = −s_m(û) + ν∇²û,
+//!   s_m(û) = ∂û/∂t + ((ũ + û)·∇)û                                   (Eq. 14, ρ = 1)
+//!
+//! (∇·û = 0 for particle velocities, so ∇·((ũ+û)û) = ((ũ+û)·∇)û). The ν∇²û term puts the
+//! viscous stress on the total velocity, the paper's remark after Eq. 15. ∇û and ∇²û come
+//! from the particles (Eq. 25 and the Laplacian kernel), never from the mesh.
+//!
+//! ∂û/∂t at a fixed point follows from the particles by the chain rule (Eqs. 20–22):
+//! û(x) = Σ_i Γ_i K(x − x_i), so
+//!
+//!   ∂û/∂t(x) = Σ_i Γ̇_i K(x − x_i) − Σ_i Γ_i (u_i·∇) K(x − x_i)
+//!            = û[Γ̇](x) − ∂_x û[Γu](x) − ∂_y û[Γv](x),
+//!
+//! where û[q] is the velocity induced by the particles carrying strengths q_i instead of Γ_i,
+//! u_i = dx_i/dt the particle velocity (Eq. 21) and Γ̇_i the PSE rate (Eq. 8). The paper
+//! takes the strength term by a backward difference in Γ (Eqs. 23–24); with the PSE rate at
+//! hand it is exact. A backward difference of û itself at fixed points, the alternative,
+//! errs by O((UΔt/r_c)²) for a vortex crossing a third of its core per step; that error is
+//! not a gradient, so the pressure cannot absorb it and it turned into spurious ũ vorticity
+//! (3% of the peak after the first, Euler, step of the convected-vortex scene, growing after).
+//!
+//! A [`points::PointSet`] holds the points (cell centres, face centres) and the latest
+//! evaluation of the particle field and the source at them; a [`segments::SegmentSet`]
+//! integrates f along straight segments (between the two cell centres of each face) by
+//! 3-point Gauss–Legendre quadrature, which a finite-volume solver turns into a face-normal
+//! force balanced against snGrad(p).
+
+pub mod points;
+pub mod segments;
+
+/// What a [`points::PointSet`] evaluates besides û.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Wants {
+    /// ∇û (Eq. 25), needed by the source.
+    pub gradient: bool,
+    /// ∇²û, needed by the source's viscous term.
+    pub laplacian: bool,
+    /// ω̂, for output.
+    pub vorticity: bool,
+}
+
+impl Wants {
+    /// Everything the momentum source needs.
+    pub const SOURCE: Wants = Wants { gradient: true, laplacian: true, vorticity: false };
+}
+
+/// How the particles change: dx_i/dt (m/s, Eq. 21) and dΓ_i/dt (m²/s², Eq. 8).
+#[derive(Debug, Clone, Copy)]
+pub struct ParticleRates<'a> {
+    pub u: &'a [f64],
+    pub v: &'a [f64],
+    pub dgamma: &'a [f64],
+}
