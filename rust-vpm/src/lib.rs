@@ -39,7 +39,7 @@ pub mod particles;
 pub mod scene;
 pub mod velocity;
 
-pub use config::{CouplingConfig, SceneConfig};
+pub use coupling::config::CouplingConfig;
 pub use coupling::coupler::Coupler;
 pub use coupling::state::CouplerState;
 pub use error::{Result, VpmError};
@@ -47,6 +47,7 @@ pub use lagrangian::diffusion::Diffusion;
 pub use lagrangian::integrate::{rk4_step, ExternalVelocity, FreeStream, NoExternal, Stepper};
 pub use lagrangian::vorticity::{laplacian_at, vorticity_at};
 pub use particles::Particles;
+pub use scene::config::SceneConfig;
 pub use scene::report::SceneReport;
 pub use scene::run::run_scene;
 pub use velocity::evaluate::{induce, induce_self};

@@ -5,12 +5,13 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use rust_vpm::config::{CouplingConfig, SceneConfig};
 use rust_vpm::lagrangian::vortices::lamb_oseen_vorticity;
 use rust_vpm::lagrangian::vorticity::relative_l2;
 use rust_vpm::scene::report::Accuracy;
 use rust_vpm::scene::run::{build_scene, run_scene};
-use rust_vpm::{vorticity_at, Diffusion, EvalOptions, Method, NoExternal, Particles, Stepper, VpmError};
+use rust_vpm::{
+    vorticity_at, CouplingConfig, Diffusion, EvalOptions, Method, NoExternal, Particles, SceneConfig, Stepper, VpmError,
+};
 use std::f64::consts::PI;
 use std::path::Path;
 

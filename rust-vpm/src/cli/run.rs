@@ -1,5 +1,5 @@
 //! `vpm run SCENE.toml`: load a scene, run it, print the report.
-use rust_vpm::config::{OutputConfig, SceneConfig};
+use rust_vpm::scene::config::{OutputConfig, SceneConfig};
 use rust_vpm::{run_scene, Result, VpmError};
 use std::path::PathBuf;
 

@@ -6,7 +6,7 @@
 //! The CFD code owns time: it calls [`Coupler::advance`] once per time step with a sampler
 //! of ũ, then evaluates û and the sources at its points ([`crate::coupling::sources`]).
 
-use crate::config::CouplingConfig;
+use crate::coupling::config::CouplingConfig;
 use crate::coupling::dip;
 use crate::coupling::sources::ParticleRates;
 use crate::coupling::state::CouplerState;

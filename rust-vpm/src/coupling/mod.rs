@@ -4,6 +4,7 @@
 //! core's enthalpy dip carried by the particles ([`dip`]) and the restart state
 //! ([`state`]).
 
+pub mod config;
 pub mod coupler;
 pub mod dip;
 pub mod seeding;

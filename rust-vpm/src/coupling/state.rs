@@ -23,7 +23,7 @@ pub struct CouplerState {
     #[serde(default)]
     pub seeded_gamma: f64,
     /// The seeding attempt (1, 2, …) at which the first line last seeded, 0 if never: the
-    /// second line's window ([`crate::config::SeedingConfig::second_line`]).
+    /// second line's window ([`crate::coupling::seeding::SeedingConfig::second_line`]).
     #[serde(default)]
     pub seeding_first_last: usize,
 }

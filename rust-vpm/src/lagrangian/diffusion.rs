@@ -16,10 +16,12 @@
 //! zero up to the round-off of summing: total circulation is conserved. Σ Γ_i |x_i|² grows
 //! at 4νΣΓ_i as in the continuum, as long as the particles cover the vorticity's support.
 
+use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::Neighbours;
 use crate::Particles;
 use rayon::prelude::*;
+use serde::Deserialize;
 
 /// Kernel values below this fraction of η_ε(0) are dropped: the neighbour cutoff radius is
 /// r_cut = ε √(ln 1e14) ≈ 5.68 ε, so the neglected tail of each exchange is < 1e-14 relative.
@@ -110,6 +112,30 @@ impl Diffusion {
             }
             *out = scale * acc;
         });
+        Ok(())
+    }
+}
+
+/// `[diffusion]`: particle strength exchange.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DiffusionConfig {
+    /// Switch; defaults to true when the table is present. false costs nothing.
+    #[serde(default = "crate::config::yes")]
+    pub enabled: bool,
+    /// Kinematic viscosity ν (m²/s), ≥ 0.
+    pub nu: f64,
+}
+
+impl DiffusionConfig {
+    /// Range check of `[diffusion]`.
+    pub(crate) fn check(&self) -> Check {
+        if !(self.nu.is_finite() && self.nu >= 0.0) {
+            return fail(
+                vec![Key("diffusion"), Key("nu")],
+                format!("the viscosity must be finite and >= 0, got {}", self.nu),
+            );
+        }
         Ok(())
     }
 }

@@ -13,11 +13,13 @@
 //! drift only by round-off and summation error; quadratic ones such as the angular impulse
 //! drift at O(Δt⁴).
 
+use crate::config::{finite, Check, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::diffusion::Diffusion;
 use crate::velocity::evaluate::induce_self;
 use crate::velocity::options::EvalOptions;
 use crate::Particles;
+use serde::Deserialize;
 
 /// An externally imposed velocity field u_ext(x, t) (m/s) added to the particle-induced
 /// velocity in Eq. 7 (a free stream, or the CFD velocity of a coupled solver).
@@ -61,6 +63,26 @@ where
         for k in 0..x.len() {
             (u[k], v[k]) = self(x[k], y[k], t);
         }
+    }
+}
+
+/// `[free_stream]`: a uniform velocity added in Eq. 7.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FreeStreamConfig {
+    /// x velocity (m/s).
+    #[serde(default)]
+    pub u: f64,
+    /// y velocity (m/s).
+    #[serde(default)]
+    pub v: f64,
+}
+
+impl FreeStreamConfig {
+    /// Range check of `[free_stream]`.
+    pub(crate) fn check(&self) -> Check {
+        finite(vec![Key("free_stream"), Key("u")], self.u)?;
+        finite(vec![Key("free_stream"), Key("v")], self.v)
     }
 }
 

@@ -24,8 +24,10 @@
 //! stays there unchanged (W(0) = 1, W(±1) = W(±2) = 0). Nodes whose strength is below
 //! `drop_below` × the largest |Γ| are dropped, or the lattice would grow by a ring per remesh.
 
+use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::Particles;
+use serde::Deserialize;
 use std::collections::BTreeMap;
 
 /// The M4′ interpolation kernel of the module notes.
@@ -127,6 +129,51 @@ impl Schedule {
             return Ok(true);
         }
         Ok(false)
+    }
+}
+
+fn one_radian() -> f64 {
+    1.0
+}
+
+/// `[remesh]`: M4′ remeshing onto the seeding lattice ([`Lattice`], [`Schedule`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RemeshConfig {
+    /// Remesh once the fastest-spinning particle has turned this many radians; 0 = never.
+    #[serde(default = "one_radian")]
+    pub rotation: f64,
+    /// Drop lattice nodes whose |Γ| is below this fraction of the largest.
+    #[serde(default = "default_drop_below")]
+    pub drop_below: f64,
+}
+
+fn default_drop_below() -> f64 {
+    1e-6
+}
+
+impl RemeshConfig {
+    /// Range check of `[remesh]`.
+    pub(crate) fn check(&self) -> Check {
+        if !(self.rotation.is_finite() && self.rotation >= 0.0) {
+            return fail(
+                vec![Key("remesh"), Key("rotation")],
+                format!("must be finite and >= 0 (0 = never remesh), got {}", self.rotation),
+            );
+        }
+        if !(0.0..1.0).contains(&self.drop_below) {
+            return fail(
+                vec![Key("remesh"), Key("drop_below")],
+                format!("must lie in [0, 1), got {}", self.drop_below),
+            );
+        }
+        Ok(())
+    }
+}
+
+impl Default for RemeshConfig {
+    fn default() -> Self {
+        RemeshConfig { rotation: one_radian(), drop_below: default_drop_below() }
     }
 }
 

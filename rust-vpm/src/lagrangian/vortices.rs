@@ -10,6 +10,7 @@
 //! s² = r_c² + 2σ² + 4νt, which is what a scene's report compares against. (Eq. 32, solving
 //! for strengths that reproduce ω itself, is not done here.)
 
+use crate::config::{fail, finite, positive, Check, Seg::Index, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::Particles;
 use serde::Deserialize;
@@ -37,6 +38,21 @@ impl ParticlesConfig {
             (Some(s), _) => s,
             (None, Some(b)) => self.spacing / b,
             (None, None) => self.spacing,
+        }
+    }
+
+    /// Range check of `[particles]`; with `core_required`, one of `sigma` and `overlap`
+    /// must be given.
+    pub(crate) fn check(&self, core_required: bool) -> Check {
+        positive(vec![Key("particles"), Key("spacing")], self.spacing, "the particle spacing")?;
+        match (self.sigma, self.overlap) {
+            (Some(_), Some(_)) => {
+                fail(vec![Key("particles"), Key("overlap")], "give either `sigma` or `overlap`, not both".into())
+            }
+            (None, None) if core_required => fail(vec![Key("particles")], "missing `sigma` or `overlap`".into()),
+            (None, None) => Ok(()),
+            (Some(s), None) => positive(vec![Key("particles"), Key("sigma")], s, "the core radius"),
+            (None, Some(b)) => positive(vec![Key("particles"), Key("overlap")], b, "the overlap ratio"),
         }
     }
 }
@@ -74,6 +90,34 @@ pub struct VortexConfig {
     /// [`seeding_radius`]).
     #[serde(default)]
     pub radius: Option<f64>,
+}
+
+/// Range checks of `[[vortex]]` tables, shared by scenes and coupled solvers.
+pub(crate) fn check_vortices(vortices: &[VortexConfig]) -> Check {
+    for (i, v) in vortices.iter().enumerate() {
+        let at = |k: &'static str| vec![Key("vortex"), Index(i), Key(k)];
+        finite(at("x"), v.x)?;
+        finite(at("y"), v.y)?;
+        if !(v.gamma.is_finite() && v.gamma != 0.0) {
+            return fail(at("gamma"), format!("the circulation must be finite and non-zero, got {}", v.gamma));
+        }
+        match (v.kind, v.core_radius) {
+            (VortexKind::Point, Some(_)) => {
+                return fail(at("core_radius"), "a point vortex takes its core from particles.sigma".into())
+            }
+            (VortexKind::Point, None) => {
+                if v.radius.is_some() {
+                    return fail(at("radius"), "a point vortex is a single particle and has no seeding radius".into());
+                }
+            }
+            (_, None) => return fail(vec![Key("vortex"), Index(i)], "missing `core_radius`".into()),
+            (_, Some(rc)) => positive(at("core_radius"), rc, "the core radius")?,
+        }
+        if let Some(r) = v.radius {
+            positive(at("radius"), r, "the seeding radius")?;
+        }
+    }
+    Ok(())
 }
 
 /// Default seeding radius of a Lamb–Oseen vortex in core radii: the circulation outside R

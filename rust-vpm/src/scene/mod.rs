@@ -13,5 +13,6 @@
 //! writes to the same place whatever the current directory (scenes built in code, without
 //! a source file, use the current directory).
 
+pub mod config;
 pub mod report;
 pub mod run;

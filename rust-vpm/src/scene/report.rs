@@ -1,10 +1,10 @@
 //! What a scene run reports: the invariants at the start and the end, the accuracy against
 //! the analytic solution where there is one, and how the report is printed.
 
-use crate::config::SceneConfig;
 use crate::error::Result;
 use crate::lagrangian::vortices::{lamb_oseen_velocity, lamb_oseen_vorticity};
 use crate::lagrangian::vorticity::{relative_l2, vorticity_at};
+use crate::scene::config::SceneConfig;
 use crate::velocity::evaluate::induce;
 use crate::Particles;
 use std::f64::consts::PI;

@@ -2,13 +2,13 @@
 //! remesh, write the particles, and report against the analytic solution
 //! ([`crate::scene::report`]).
 
-use crate::config::SceneConfig;
 use crate::error::{Result, VpmError};
 use crate::io;
 use crate::lagrangian::diffusion::Diffusion;
 use crate::lagrangian::integrate::{ExternalVelocity, FreeStream, NoExternal, Stepper};
 use crate::lagrangian::remesh::{Lattice, Schedule};
 use crate::lagrangian::vortices::{seed_vortices, Core, Scene, VortexKind};
+use crate::scene::config::SceneConfig;
 use crate::scene::report::{lamb_oseen_accuracy, Accuracy, Invariants, SceneReport};
 use crate::Particles;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};

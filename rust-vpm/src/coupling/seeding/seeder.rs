@@ -22,10 +22,10 @@
 //!   after the first line last seeded: by then what the first line left, out to the 4σ
 //!   its last transfer reached, has been carried past it at u_ref.
 
-use crate::config::SeedingConfig;
 use crate::coupling::seeding::idw::Idw;
 use crate::coupling::seeding::line::SeedingLine;
 use crate::coupling::seeding::strengths::{line_strengths, row_overlap};
+use crate::coupling::seeding::SeedingConfig;
 use crate::error::{Result, VpmError};
 use crate::velocity::evaluate::validate_targets;
 use crate::Particles;
@@ -370,26 +370,10 @@ mod tests {
 
     fn config(line: [[f64; 2]; 2]) -> SeedingConfig {
         let text = format!("[particles]\nspacing = 0.02\noverlap = 0.5\n[seeding]\nline = {line:?}\n");
-        crate::CouplingConfig::from_toml_str(&text, std::path::Path::new("t.toml")).unwrap().seeding.unwrap()
-    }
-
-    /// A `second_line` that is not two distinct finite points is a config error naming the
-    /// key and its line in the file.
-    #[test]
-    fn a_degenerate_second_line_is_a_config_error_naming_it() {
-        for l2 in ["[[0.1, 0.5], [0.1, 0.5]]", "[[0.1, nan], [0.1, 0.5]]"] {
-            let text = format!(
-                "[particles]\nspacing = 0.02\noverlap = 0.5\n[seeding]\nline = [[0.0, -0.5], [0.0, 0.5]]\n\
-                 second_line = {l2}\n"
-            );
-            match crate::CouplingConfig::from_toml_str(&text, std::path::Path::new("t.toml")) {
-                Err(VpmError::Config { line, message, .. }) => {
-                    assert!(message.contains("second_line"), "{message}");
-                    assert!(line >= 4, "line {line}: {message}");
-                }
-                other => panic!("{l2}: expected a Config error, got {other:?}"),
-            }
-        }
+        crate::coupling::config::CouplingConfig::from_toml_str(&text, std::path::Path::new("t.toml"))
+            .unwrap()
+            .seeding
+            .unwrap()
     }
 
     /// The seeder's particles reproduce a known field at their centres, read from a mesh

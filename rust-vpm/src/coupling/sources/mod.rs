@@ -33,6 +33,8 @@
 pub mod points;
 pub mod segments;
 
+use serde::Deserialize;
+
 /// What a [`points::PointSet`] evaluates besides û.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Wants {
@@ -55,4 +57,29 @@ pub struct ParticleRates<'a> {
     pub u: &'a [f64],
     pub v: &'a [f64],
     pub dgamma: &'a [f64],
+}
+
+/// On, off, or decided by the case (`"auto"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Switch {
+    #[default]
+    Auto,
+    On,
+    Off,
+}
+
+/// `[sources]`: the terms of s_m and s_e (Eqs. 14–15). A term that is off is not
+/// evaluated and its storage is not allocated.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SourcesConfig {
+    /// ν∇²û, the viscous stress on û: "auto" = on iff the case's laminar viscosity is > 0.
+    #[serde(default)]
+    pub laplacian: Switch,
+    /// The energy source of the compressible split form (and the ∇û at cell centres it
+    /// needs): "auto" = on in compressible solvers. Off is for experiments only: the
+    /// energy equation is then not the split form.
+    #[serde(default)]
+    pub energy: Switch,
 }
