@@ -1,8 +1,11 @@
 //! Where particles are seeded: the spacing h = u_ref Δt (Eq. 26) and N = L/h particle
 //! centres along a straight line of any orientation (Eq. 27, with the line's length L in
-//! place of y_max − y_min); their cores are σ = h/β (Eq. 28).
+//! place of y_max − y_min); their cores are σ = h/β (Eq. 28). A seeder's candidate centres
+//! are those of its line and of its optional second line ([`candidate_points`]).
 
+use crate::coupling::seeding::SeedingConfig;
 use crate::error::{Result, VpmError};
+use std::ops::Range;
 
 /// Particle spacing h = u_ref Δt (m) of Eq. 26.
 pub fn spacing(u_ref: f64, dt: f64) -> Result<f64> {
@@ -53,6 +56,48 @@ impl SeedingLine {
             .unzip();
         Ok((x, y, length / n as f64))
     }
+}
+
+/// The candidate particle centres of a seeder's lines.
+pub(crate) struct Candidates {
+    /// Centres (m) on the seeding line at spacing h, then on its `second_line` if any.
+    pub(crate) x: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+    /// The range of each line in `x`, `y`.
+    pub(crate) lines: Vec<Range<usize>>,
+    /// The second line's window ⌈(d + 4σ)/h⌉, d the distance between the lines (0 without one).
+    pub(crate) second_window: usize,
+}
+
+/// The [`Candidates`] of `config`'s lines at spacing `h` for cores `sigma`.
+pub(crate) fn candidate_points(config: &SeedingConfig, h: f64, sigma: f64) -> Result<Candidates> {
+    let [[x0, y0], [x1, y1]] = config.line;
+    let (mut x, mut y, _) = SeedingLine { a: (x0, y0), b: (x1, y1) }.points(h)?;
+    let mut lines = Vec::with_capacity(2);
+    lines.push(0..x.len());
+    let mut second_window = 0;
+    if let Some(l2 @ [[a0, b0], [a1, b1]]) = config.second_line {
+        // distances of its end points from the first line (through (x0, y0), (x1, y1))
+        let (tx, ty, len) = (x1 - x0, y1 - y0, (x1 - x0).hypot(y1 - y0));
+        let dist = |px: f64, py: f64| ((px - x0) * ty - (py - y0) * tx).abs() / len;
+        let (da, db) = (dist(a0, b0), dist(a1, b1));
+        if (da - db).abs() > 0.01 * h || da < h {
+            return Err(VpmError::InvalidOption {
+                name: "seeding second_line",
+                value: format!("{l2:?}"),
+                reason: format!(
+                    "must be parallel to the first line and at least h = {h:e} m from it (its ends are {da:e} \
+                     and {db:e} m from it)"
+                ),
+            });
+        }
+        second_window = ((da + 4.0 * sigma) / h - 1e-9).ceil() as usize;
+        let (x2, y2, _) = SeedingLine { a: (a0, b0), b: (a1, b1) }.points(h)?;
+        lines.push(x.len()..x.len() + x2.len());
+        x.extend(x2);
+        y.extend(y2);
+    }
+    Ok(Candidates { x, y, lines, second_window })
 }
 
 #[cfg(test)]

@@ -23,7 +23,7 @@
 //!   its last transfer reached, has been carried past it at u_ref.
 
 use crate::coupling::seeding::idw::Idw;
-use crate::coupling::seeding::line::SeedingLine;
+use crate::coupling::seeding::line::{candidate_points, Candidates};
 use crate::coupling::seeding::strengths::{line_strengths, row_overlap};
 use crate::coupling::seeding::SeedingConfig;
 use crate::error::{Result, VpmError};
@@ -246,48 +246,6 @@ impl Seeder {
         self.gamma_total = s.seeded_gamma;
         self.first_last = s.seeding_first_last;
     }
-}
-
-/// The candidate particle centres of a seeder's lines.
-struct Candidates {
-    /// Centres (m) on the seeding line at spacing h, then on its `second_line` if any.
-    x: Vec<f64>,
-    y: Vec<f64>,
-    /// The range of each line in `x`, `y`.
-    lines: Vec<Range<usize>>,
-    /// The second line's window ⌈(d + 4σ)/h⌉, d the distance between the lines (0 without one).
-    second_window: usize,
-}
-
-/// The [`Candidates`] of `config`'s lines at spacing `h` for cores `sigma`.
-fn candidate_points(config: &SeedingConfig, h: f64, sigma: f64) -> Result<Candidates> {
-    let [[x0, y0], [x1, y1]] = config.line;
-    let (mut x, mut y, _) = SeedingLine { a: (x0, y0), b: (x1, y1) }.points(h)?;
-    let mut lines = Vec::with_capacity(2);
-    lines.push(0..x.len());
-    let mut second_window = 0;
-    if let Some(l2 @ [[a0, b0], [a1, b1]]) = config.second_line {
-        // distances of its end points from the first line (through (x0, y0), (x1, y1))
-        let (tx, ty, len) = (x1 - x0, y1 - y0, (x1 - x0).hypot(y1 - y0));
-        let dist = |px: f64, py: f64| ((px - x0) * ty - (py - y0) * tx).abs() / len;
-        let (da, db) = (dist(a0, b0), dist(a1, b1));
-        if (da - db).abs() > 0.01 * h || da < h {
-            return Err(VpmError::InvalidOption {
-                name: "seeding second_line",
-                value: format!("{l2:?}"),
-                reason: format!(
-                    "must be parallel to the first line and at least h = {h:e} m from it (its ends are {da:e} \
-                     and {db:e} m from it)"
-                ),
-            });
-        }
-        second_window = ((da + 4.0 * sigma) / h - 1e-9).ceil() as usize;
-        let (x2, y2, _) = SeedingLine { a: (a0, b0), b: (a1, b1) }.points(h)?;
-        lines.push(x.len()..x.len() + x2.len());
-        x.extend(x2);
-        y.extend(y2);
-    }
-    Ok(Candidates { x, y, lines, second_window })
 }
 
 /// The cells read by a seeder with candidate centres (x, y) (those from `second_start` on
