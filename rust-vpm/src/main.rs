@@ -36,7 +36,7 @@ enum Command {
     /// Benchmark the FMM against direct summation and the Flatiron FMM2D (fmm2dpy).
     ///
     /// Writes a results table with achieved error, seconds and points per second.
-    Bench(cli::bench::BenchArgs),
+    Bench(cli::bench::args::BenchArgs),
     /// Evaluate the particles' vorticity (Eqs. 4–6) at target points.
     ///
     /// PARTICLES has columns x,y,gamma,sigma; TARGETS has x,y. OUT receives x,y,omega.
