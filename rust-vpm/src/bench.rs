@@ -14,8 +14,8 @@
 //! the regularized kernel ([`regularized_reference`]) for rust-vpm, and against the direct
 //! point-vortex sum ([`point_vortex_reference`]) for point-vortex codes such as fmm2d.
 
+use crate::particles::Particles;
 use crate::velocity::direct::{self, Sources};
-use crate::Particles;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;

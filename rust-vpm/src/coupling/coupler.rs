@@ -15,9 +15,9 @@ use crate::lagrangian::diffusion::Diffusion;
 use crate::lagrangian::integrate::{ExternalVelocity, Stepper};
 use crate::lagrangian::remesh::{Lattice, Schedule};
 use crate::lagrangian::vortices::{seed_vortices, Core};
+use crate::particles::Particles;
 use crate::velocity::evaluate::induce_self;
 use crate::velocity::options::EvalOptions;
-use crate::Particles;
 
 /// Particles of a coupled solver and how they move.
 #[derive(Debug, Clone)]
@@ -242,10 +242,10 @@ impl Coupler {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::lagrangian::integrate::FreeStream;
     use crate::lagrangian::vortices::{lamb_oseen_velocity, VortexKind};
     use crate::velocity::direct::{direct_sum, Sources};
     use crate::velocity::evaluate::induce;
-    use crate::FreeStream;
     use std::f64::consts::PI;
     use std::path::Path;
 

@@ -39,7 +39,7 @@
 use crate::error::{Result, VpmError};
 use crate::lagrangian::vortices::{lattice_offsets, VortexConfig, VortexKind};
 use crate::lagrangian::vorticity::{laplacian_at, vorticity_at};
-use crate::Particles;
+use crate::particles::Particles;
 use std::f64::consts::PI;
 
 /// Relative size below which blob terms are skipped in the dip sums.

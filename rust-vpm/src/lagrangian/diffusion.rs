@@ -19,7 +19,7 @@
 use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::Neighbours;
-use crate::Particles;
+use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::Deserialize;
 

@@ -16,9 +16,9 @@
 use crate::config::{finite, Check, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::diffusion::Diffusion;
+use crate::particles::Particles;
 use crate::velocity::evaluate::induce_self;
 use crate::velocity::options::EvalOptions;
-use crate::Particles;
 use serde::Deserialize;
 
 /// An externally imposed velocity field u_ext(x, t) (m/s) added to the particle-induced

@@ -26,7 +26,7 @@
 
 use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
-use crate::Particles;
+use crate::particles::Particles;
 use serde::Deserialize;
 use std::collections::BTreeMap;
 

@@ -12,7 +12,7 @@
 
 use crate::config::{fail, finite, positive, Check, Seg::Index, Seg::Key};
 use crate::error::{Result, VpmError};
-use crate::Particles;
+use crate::particles::Particles;
 use serde::Deserialize;
 use std::f64::consts::PI;
 

@@ -12,11 +12,11 @@
 
 use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::Neighbours;
+use crate::particles::Particles;
 use crate::velocity::direct::Sources;
 use crate::velocity::evaluate::validate_targets;
 use crate::velocity::kernel;
 use crate::velocity::options::EvalOptions;
-use crate::Particles;
 use rayon::prelude::*;
 
 fn check_inputs(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<()> {

@@ -4,9 +4,9 @@
 use crate::error::Result;
 use crate::lagrangian::vortices::{lamb_oseen_velocity, lamb_oseen_vorticity};
 use crate::lagrangian::vorticity::{relative_l2, vorticity_at};
+use crate::particles::Particles;
 use crate::scene::config::SceneConfig;
 use crate::velocity::evaluate::induce;
-use crate::Particles;
 use std::f64::consts::PI;
 use std::fmt;
 use std::path::PathBuf;

@@ -29,7 +29,7 @@ use crate::cli::bench::peer::{find_peer_script, run_peer, write_peer_files, Peer
 use crate::cli::bench::report::{e1, e2, method_name, opt, secs, DirectRow, Header, Report, Row};
 use rust_vpm::bench as b;
 use rust_vpm::{EvalOptions, Method, Particles, Result, VpmError};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// The peer's interpreter and driver script.
 type Peer = (PathBuf, PathBuf);
@@ -73,6 +73,17 @@ pub fn run(args: BenchArgs) -> Result<()> {
     report.write(&args.out)?;
     eprintln!("wrote {} and {}", args.out.join("results.md").display(), args.out.join("results.csv").display());
     Ok(())
+}
+
+impl Report {
+    /// Write results.csv and results.md into `dir`.
+    pub fn write(&self, dir: &Path) -> Result<()> {
+        for (name, text) in [("results.csv", self.to_csv()), ("results.md", self.to_markdown())] {
+            let p = dir.join(name);
+            std::fs::write(&p, text).map_err(|e| VpmError::io(&p, e))?;
+        }
+        Ok(())
+    }
 }
 
 /// The cases to run, after checking the other arguments.
@@ -328,5 +339,13 @@ mod tests {
         // 2 cases × 2 gradient settings × 2 thread counts, main rows and direct rows.
         assert_eq!(csv.lines().count(), 1 + 8 + 8);
         assert!(Wrap::try_parse_from(["bench", "--quick", "--sizes", "10"]).is_err());
+    }
+
+    #[test]
+    fn report_is_written_to_disk() {
+        let dir = tempfile::tempdir().unwrap();
+        crate::cli::bench::report::fixtures::sample_report().write(dir.path()).unwrap();
+        assert!(std::fs::read_to_string(dir.path().join("results.md")).unwrap().contains("Linearity"));
+        assert!(std::fs::read_to_string(dir.path().join("results.csv")).unwrap().starts_with("kind,case"));
     }
 }

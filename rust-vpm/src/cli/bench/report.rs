@@ -1,9 +1,8 @@
 //! What `vpm bench` measured, and the CSV table of it (`results.csv`); the markdown report
-//! is in [`super::markdown`].
+//! is in `markdown.rs`, and both are written by `Report::write` in `mod.rs`.
 
 use crate::cli::bench::cases::Case;
-use rust_vpm::{MethodUsed, Result, VpmError};
-use std::path::Path;
+use rust_vpm::MethodUsed;
 
 /// Result of one fmm2dpy run.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -269,15 +268,6 @@ impl Report {
         rec.extend([mrow.peak.to_string(), mrow.before.to_string(), "1".into()]);
         rec
     }
-
-    /// Write results.csv and results.md into `dir`.
-    pub fn write(&self, dir: &Path) -> Result<()> {
-        for (name, text) in [("results.csv", self.to_csv()), ("results.md", self.to_markdown())] {
-            let p = dir.join(name);
-            std::fs::write(&p, text).map_err(|e| VpmError::io(&p, e))?;
-        }
-        Ok(())
-    }
 }
 
 /// The CSV record of a direct-summation timing.
@@ -415,13 +405,5 @@ mod tests {
         let m = &recs[recs.len() - 1];
         assert_eq!(m[col("peak_rss_bytes")].parse::<u64>().unwrap(), 400 << 20);
         assert_eq!(&recs[r.rows.len() - 1][col("peer_error")], "boom");
-    }
-
-    #[test]
-    fn report_is_written_to_disk() {
-        let dir = tempfile::tempdir().unwrap();
-        sample_report().write(dir.path()).unwrap();
-        assert!(std::fs::read_to_string(dir.path().join("results.md")).unwrap().contains("Linearity"));
-        assert!(std::fs::read_to_string(dir.path().join("results.csv")).unwrap().starts_with("kind,case"));
     }
 }

@@ -3,7 +3,6 @@
 //! place of y_max − y_min); their cores are σ = h/β (Eq. 28). A seeder's candidate centres
 //! are those of its line and of its optional second line ([`candidate_points`]).
 
-use crate::coupling::seeding::SeedingConfig;
 use crate::error::{Result, VpmError};
 use std::ops::Range;
 
@@ -69,14 +68,20 @@ pub(crate) struct Candidates {
     pub(crate) second_window: usize,
 }
 
-/// The [`Candidates`] of `config`'s lines at spacing `h` for cores `sigma`.
-pub(crate) fn candidate_points(config: &SeedingConfig, h: f64, sigma: f64) -> Result<Candidates> {
-    let [[x0, y0], [x1, y1]] = config.line;
+/// The [`Candidates`] of a seeding `line` `[[x0, y0], [x1, y1]]` (m) and its optional
+/// `second_line` at spacing `h` for cores `sigma`.
+pub(crate) fn candidate_points(
+    line: [[f64; 2]; 2],
+    second_line: Option<[[f64; 2]; 2]>,
+    h: f64,
+    sigma: f64,
+) -> Result<Candidates> {
+    let [[x0, y0], [x1, y1]] = line;
     let (mut x, mut y, _) = SeedingLine { a: (x0, y0), b: (x1, y1) }.points(h)?;
     let mut lines = Vec::with_capacity(2);
     lines.push(0..x.len());
     let mut second_window = 0;
-    if let Some(l2 @ [[a0, b0], [a1, b1]]) = config.second_line {
+    if let Some(l2 @ [[a0, b0], [a1, b1]]) = second_line {
         // distances of its end points from the first line (through (x0, y0), (x1, y1))
         let (tx, ty, len) = (x1 - x0, y1 - y0, (x1 - x0).hypot(y1 - y0));
         let dist = |px: f64, py: f64| ((px - x0) * ty - (py - y0) * tx).abs() / len;

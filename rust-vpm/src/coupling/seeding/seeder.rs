@@ -27,8 +27,8 @@ use crate::coupling::seeding::line::{candidate_points, Candidates};
 use crate::coupling::seeding::strengths::{line_strengths, row_overlap};
 use crate::coupling::seeding::SeedingConfig;
 use crate::error::{Result, VpmError};
+use crate::particles::Particles;
 use crate::velocity::evaluate::validate_targets;
-use crate::Particles;
 use rstar::primitives::GeomWithData;
 use rstar::RTree;
 use std::ops::Range;
@@ -81,7 +81,7 @@ impl Seeder {
                 return Err(VpmError::LengthMismatch { what, got: len, expected: cells_x.len() });
             }
         }
-        let Candidates { x, y, lines, second_window } = candidate_points(&config, h, sigma)?;
+        let Candidates { x, y, lines, second_window } = candidate_points(config.line, config.second_line, h, sigma)?;
         let band = nearest_cells(&config, &x, &y, lines[0].end, cells_x, cells_y, cell_size)?;
         let bx: Vec<f64> = band.iter().map(|&i| cells_x[i]).collect();
         let by: Vec<f64> = band.iter().map(|&i| cells_y[i]).collect();

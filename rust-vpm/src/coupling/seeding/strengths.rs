@@ -85,7 +85,7 @@ mod tests {
     use crate::coupling::seeding::line::SeedingLine;
     use crate::lagrangian::vortices::lamb_oseen_vorticity;
     use crate::lagrangian::vorticity::vorticity_at;
-    use crate::Particles;
+    use crate::particles::Particles;
 
     /// Across a Lamb–Oseen core with β = 0.5 (σ = 2h): the dissipated solve reproduces ω at
     /// the particle centres to 1e-4 of the peak with smooth strengths, where the plain solve

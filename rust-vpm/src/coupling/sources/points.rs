@@ -5,10 +5,10 @@
 use crate::coupling::sources::{ParticleRates, Wants};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::vorticity::{laplacian_at, vorticity_at};
+use crate::particles::Particles;
 use crate::velocity::evaluate::{induce, induce_many, validate_targets};
 use crate::velocity::options::{EvalOptions, Method};
 use crate::velocity::result::{Evaluation, Gradient, Induced};
-use crate::Particles;
 
 /// Fixed points with the particle field evaluated at the latest time.
 #[derive(Debug, Clone)]

@@ -6,8 +6,8 @@
 use crate::coupling::sources::points::PointSet;
 use crate::coupling::sources::{ParticleRates, Wants};
 use crate::error::{Result, VpmError};
+use crate::particles::Particles;
 use crate::velocity::options::Method;
-use crate::Particles;
 
 /// 3-point Gauss–Legendre nodes on [0, 1] and weights.
 pub const GAUSS3_NODES: [f64; 3] = [0.112_701_665_379_258_3, 0.5, 0.887_298_334_620_741_7];
