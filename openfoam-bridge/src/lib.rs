@@ -854,7 +854,7 @@ pub extern "C" fn vpm_point_set_vorticity(solver: *const VpmSolver, id: usize, m
     })
 }
 
-/// Whether the particles carry an enthalpy dip (1) or not (0): `rust_vpm::coupling::dip`.
+/// Whether the particles carry an enthalpy dip (1) or not (0): `rust_vpm::dip`.
 #[no_mangle]
 pub extern "C" fn vpm_has_enthalpy_dip(solver: *const VpmSolver, yes: *mut c_int) -> c_int {
     guard("vpm_has_enthalpy_dip", || {
@@ -882,7 +882,7 @@ pub extern "C" fn vpm_enthalpy_dip(
 
 /// The face value of the particles' enthalpy dip (J/kg) at `n` faces: centre (x, y) (m),
 /// unit normal (nx, ny), distance h (m) between the face's two cell centres along the
-/// normal (`rust_vpm::coupling::dip::face_enthalpy_dip`).
+/// normal (`rust_vpm::dip::face_enthalpy_dip`).
 #[no_mangle]
 pub extern "C" fn vpm_face_enthalpy_dip(
     solver: *const VpmSolver,

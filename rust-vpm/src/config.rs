@@ -14,7 +14,7 @@
 //! one rather than a silently ignored setting. Every error, from TOML syntax to an
 //! out-of-range value, is a [`VpmError::Config`] with the file and the 1-based line and
 //! column (in characters) of the offending key or value: a check names the key path of
-//! what is wrong ([`Invalid`]), and [`parse_checked`] finds that key in the file.
+//! what is wrong (`Invalid`), and `parse_checked` finds that key in the file.
 
 use crate::error::{Result, VpmError};
 use serde::de::{self, Deserializer, MapAccess, SeqAccess, Visitor};

@@ -1,7 +1,7 @@
 //! Where particles are seeded: the spacing h = u_ref Δt (Eq. 26) and N = L/h particle
 //! centres along a straight line of any orientation (Eq. 27, with the line's length L in
 //! place of y_max − y_min); their cores are σ = h/β (Eq. 28). A seeder's candidate centres
-//! are those of its line and of its optional second line ([`candidate_points`]).
+//! are those of its line and of its optional second line (`candidate_points`).
 
 use crate::error::{Result, VpmError};
 use std::ops::Range;

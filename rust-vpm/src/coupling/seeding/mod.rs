@@ -1,6 +1,6 @@
 //! Seeding particles from CFD vorticity (§II.C.4, Eqs. 26–33).
 //!
-//! - [`line`]: h = u_ref Δt (Eq. 26), so that no vorticity crosses a seeding line between
+//! - [`mod@line`]: h = u_ref Δt (Eq. 26), so that no vorticity crosses a seeding line between
 //!   two seedings; N = L/h particles along a straight line of any orientation (Eq. 27, with
 //!   the line's length L in place of y_max − y_min), σ = h/β (Eq. 28).
 //! - [`idw`]: the vorticity at the particle centres from the CFD cell centres by inverse
