@@ -83,3 +83,13 @@ pub struct SourcesConfig {
     #[serde(default)]
     pub energy: Switch,
 }
+
+#[cfg(test)]
+mod test_vortex {
+    use crate::particles::Particles;
+
+    /// One Gaussian particle is exactly a Lamb–Oseen vortex of core r_c = √2 σ (Eqs. 5, 9).
+    pub(super) fn vortex_at(x: f64, y: f64, gamma: f64, sigma: f64) -> Particles {
+        Particles::from_columns(vec![x], vec![y], vec![gamma], vec![sigma]).unwrap()
+    }
+}

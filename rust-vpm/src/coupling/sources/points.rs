@@ -238,13 +238,9 @@ fn field_and_chain_rule_ddt(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::coupling::sources::test_vortex::vortex_at;
     use crate::lagrangian::vortices::lamb_oseen_velocity;
     use std::f64::consts::PI;
-
-    /// One Gaussian particle is exactly a Lamb–Oseen vortex of core r_c = √2 σ (Eqs. 5, 9).
-    fn vortex_at(x: f64, y: f64, gamma: f64, sigma: f64) -> Particles {
-        Particles::from_columns(vec![x], vec![y], vec![gamma], vec![sigma]).unwrap()
-    }
 
     /// A vortex carried by a uniform ũ = U: ∂û/∂t = −(U·∇)û, so the source is
     /// f = −(û·∇)û = (u_θ²/r) r̂, the cyclostrophic pressure gradient ∇p̂.

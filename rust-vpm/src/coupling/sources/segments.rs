@@ -197,13 +197,9 @@ impl SegmentSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::coupling::sources::test_vortex::vortex_at;
     use crate::lagrangian::vortices::lamb_oseen_velocity;
     use std::f64::consts::PI;
-
-    /// One Gaussian particle is exactly a Lamb–Oseen vortex of core r_c = √2 σ (Eqs. 5, 9).
-    fn vortex_at(x: f64, y: f64, gamma: f64, sigma: f64) -> Particles {
-        Particles::from_columns(vec![x], vec![y], vec![gamma], vec![sigma]).unwrap()
-    }
 
     /// ∇²û = −∇×(ω ẑ) = (−∂ω/∂y, ∂ω/∂x) for the Biot–Savart field of a Gaussian blob, so
     /// along a vertical segment ∫∇²û·dl = ∫∂ω/∂x dy; and the viscous part of the line integral is
