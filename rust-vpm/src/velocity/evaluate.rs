@@ -1,0 +1,107 @@
+//! The public evaluation entry point: velocity û (Eq. 9) and its gradient ∇û (Eq. 25)
+//! induced by a particle set at arbitrary targets, by direct summation or the adaptive FMM,
+//! chosen by a cost model.
+
+use crate::error::{Result, VpmError};
+use crate::particles::Particles;
+use crate::velocity::direct::{self, Sources};
+use crate::velocity::fmm;
+use crate::velocity::options::{EvalOptions, Method};
+use crate::velocity::result::{Evaluation, Induced, MethodUsed, Timings};
+use std::time::Instant;
+
+/// Cost model: direct summation costs N·M kernel evaluations; the FMM costs about
+/// `FMM_POINT_COST` kernel evaluations' worth per point (its near field of a few hundred
+/// pairs per target at the default tolerance, plus tree and expansions: ~2 µs per point
+/// against ~1e-8 s per kernel evaluation in `vpm bench`). Direct wins when
+/// N·M < FMM_POINT_COST·(N + M), i.e. below ~600 particles interacting with themselves.
+pub fn prefer_direct(n_sources: usize, n_targets: usize) -> bool {
+    const FMM_POINT_COST: f64 = 300.0;
+    (n_sources as f64) * (n_targets as f64) < FMM_POINT_COST * (n_sources + n_targets) as f64
+}
+
+/// Check target coordinates, naming the first bad one.
+pub fn validate_targets(tx: &[f64], ty: &[f64]) -> Result<()> {
+    if tx.len() != ty.len() {
+        return Err(VpmError::LengthMismatch { what: "target y", got: ty.len(), expected: tx.len() });
+    }
+    for (i, (&x, &y)) in tx.iter().zip(ty).enumerate() {
+        for (field, value) in [("x", x), ("y", y)] {
+            if !value.is_finite() {
+                return Err(VpmError::InvalidTarget { index: i, field, value });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Velocity û (and ∇û) induced by `particles` at targets (tx, ty) (Eq. 9, Eq. 25).
+/// Targets may coincide with particles; the regularized kernel is then finite.
+pub fn induce(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOptions) -> Result<Evaluation> {
+    opts.validate()?;
+    particles.validate()?;
+    validate_targets(tx, ty)?;
+    let use_direct = match opts.method {
+        Method::Direct => true,
+        Method::Fmm => false,
+        Method::Auto => prefer_direct(particles.len(), tx.len()),
+    };
+    if use_direct || particles.is_empty() || tx.is_empty() {
+        let t0 = Instant::now();
+        let src = Sources::from_particles(particles);
+        let vals = direct::direct_sum(&src, tx, ty, opts.gradient);
+        let induced = Induced::from_interleaved(&vals, opts.gradient);
+        return Ok(Evaluation {
+            induced,
+            method: MethodUsed::Direct,
+            timings: Timings { tree: 0.0, evaluate: t0.elapsed().as_secs_f64() },
+        });
+    }
+    fmm::evaluate(particles, tx, ty, opts)
+}
+
+/// [`induce`] for several strength sets of the same particles at the same targets, each
+/// `(strengths, gradient)`; the FMM builds its tree once for all (see
+/// [`fmm::evaluate_many`]). Strength sets must have one finite value per particle.
+pub fn induce_many(
+    particles: &Particles,
+    strengths: &[(&[f64], bool)],
+    tx: &[f64],
+    ty: &[f64],
+    tol: f64,
+    method: Method,
+) -> Result<Vec<Evaluation>> {
+    EvalOptions { tol, gradient: false, method }.validate()?;
+    particles.validate()?;
+    validate_targets(tx, ty)?;
+    for &(q, _) in strengths {
+        if q.len() != particles.len() {
+            return Err(VpmError::LengthMismatch { what: "strengths", got: q.len(), expected: particles.len() });
+        }
+        if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+            return Err(VpmError::InvalidParticle { index: i, field: "strength", value: q[i], reason: "not finite" });
+        }
+    }
+    let use_direct = match method {
+        Method::Direct => true,
+        Method::Fmm => false,
+        Method::Auto => prefer_direct(particles.len(), tx.len()),
+    };
+    if use_direct || particles.is_empty() || tx.is_empty() {
+        return strengths
+            .iter()
+            .map(|&(q, gradient)| {
+                let p = Particles { gamma: q.to_vec(), ..particles.clone() };
+                induce(&p, tx, ty, &EvalOptions { tol, gradient, method: Method::Direct })
+            })
+            .collect();
+    }
+    let gradient = strengths.iter().any(|s| s.1);
+    let params = fmm::FmmParams::for_tolerance(tol, gradient, particles.sigma_max());
+    Ok(fmm::evaluate_many(particles, strengths, tx, ty, &params))
+}
+
+/// Self-induced velocity û_p of the particles (targets = particle positions).
+pub fn induce_self(particles: &Particles, opts: &EvalOptions) -> Result<Evaluation> {
+    induce(particles, &particles.x, &particles.y, opts)
+}
