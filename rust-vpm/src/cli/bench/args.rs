@@ -123,4 +123,20 @@ pub struct BenchArgs {
     /// {"peak_rss", "rss_before", "seconds"} as JSON (used by --memory).
     #[arg(long, hide = true)]
     pub single: bool,
+
+    /// Time one coupled step instead (rust_vpm::bench::coupled): `--sizes N:M` is N
+    /// particles in a Lamb–Oseen core and a uniform grid of M cells, each step the RK4
+    /// advance, the particle rates, û at cell and face centres and the face sources;
+    /// `--repeats` fresh runs of `--steps` steps each, the median reported. Default sizes:
+    /// 500, 2e3, 1e4, 1e5 particles on 4e3, 4e4, 4e5, 1e6 cells.
+    #[arg(long)]
+    pub coupled: bool,
+
+    /// With --coupled: timed steps per run (after one untimed).
+    #[arg(long, default_value_t = 10, value_name = "K", requires = "coupled")]
+    pub steps: usize,
+
+    /// With --coupled: also the compressible solver's cell-centred acceleration.
+    #[arg(long, requires = "coupled")]
+    pub compressible: bool,
 }

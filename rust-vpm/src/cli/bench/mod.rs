@@ -13,6 +13,7 @@
 
 pub mod args;
 pub mod cases;
+pub mod coupled;
 pub mod machine;
 pub mod markdown;
 pub mod measure;
@@ -36,6 +37,9 @@ type Peer = (PathBuf, PathBuf);
 
 /// Run the subcommand.
 pub fn run(args: BenchArgs) -> Result<()> {
+    if args.coupled {
+        return coupled::run(&args);
+    }
     let cases = checked_cases(&args)?;
     if args.single {
         return run_single(&args, cases[0]);

@@ -14,6 +14,8 @@
 //! the regularized kernel ([`regularized_reference`]) for rust-vpm, and against the direct
 //! point-vortex sum ([`point_vortex_reference`]) for point-vortex codes such as fmm2d.
 
+pub mod coupled;
+
 use crate::particles::Particles;
 use crate::velocity::direct::{self, Sources};
 use rand::{Rng, SeedableRng};
