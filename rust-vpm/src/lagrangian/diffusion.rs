@@ -18,7 +18,8 @@
 
 use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
-use crate::lagrangian::neighbours::Neighbours;
+use crate::lagrangian::neighbours::CellList;
+use crate::velocity::kernel;
 use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::Deserialize;
@@ -89,7 +90,7 @@ impl Diffusion {
 
     /// dΓ_i/dt (m²/s²) of every particle by PSE, written to `dgamma`.
     ///
-    /// Each particle sums over its neighbours in increasing index order, so the result is
+    /// Each particle sums its neighbours in the cell list's fixed order, so the result is
     /// identical for any number of threads.
     pub fn rate(&self, p: &Particles, dgamma: &mut [f64]) -> Result<()> {
         if dgamma.len() != p.len() {
@@ -97,21 +98,30 @@ impl Diffusion {
         }
         p.validate()?;
         let r_cut = self.cutoff_radius();
-        let tree = Neighbours::new(&p.x, &p.y);
+        let r2_cut = r_cut * r_cut;
+        let cells = CellList::new(&p.x, &p.y, r_cut);
+        let gamma = cells.sorted(&p.gamma);
         let inv_eps2 = 1.0 / (self.epsilon * self.epsilon);
         // (ν/ε²) · V · 4/(π ε²): the common factor of every exchange term.
         let scale = self.nu * inv_eps2 * self.volume * 4.0 * std::f64::consts::FRAC_1_PI * inv_eps2;
-        dgamma.par_iter_mut().enumerate().for_each_init(Vec::new, |near, (i, out)| {
-            let (xi, yi, gi) = (p.x[i], p.y[i], p.gamma[i]);
-            tree.within(xi, yi, r_cut, near);
+        // In the cell list's order, each particle's neighbours are the runs around it.
+        let mut sorted_rate = vec![0.0; p.len()];
+        sorted_rate.par_iter_mut().enumerate().with_min_len(64).for_each(|(i, out)| {
+            let (xi, yi, gi) = (cells.x[i], cells.y[i], gamma[i]);
             let mut acc = 0.0;
-            for &j in near.iter() {
-                let j = j as usize;
-                let (dx, dy) = (xi - p.x[j], yi - p.y[j]);
-                acc += (p.gamma[j] - gi) * (-(dx * dx + dy * dy) * inv_eps2).exp();
+            for run in cells.runs(xi, yi) {
+                for j in run {
+                    let (dx, dy) = (xi - cells.x[j], yi - cells.y[j]);
+                    let r2 = dx * dx + dy * dy;
+                    let term = (gamma[j] - gi) * kernel::exp_neg(-r2 * inv_eps2);
+                    acc += if r2 < r2_cut { term } else { 0.0 };
+                }
             }
             *out = scale * acc;
         });
+        for (k, &i) in cells.index.iter().enumerate() {
+            dgamma[i as usize] = sorted_rate[k];
+        }
         Ok(())
     }
 }

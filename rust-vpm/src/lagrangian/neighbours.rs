@@ -1,104 +1,125 @@
 //! Fixed-radius neighbour search over the particle positions, for the short-range
 //! Gaussian sums of ω̂, ∇²û ([`super::vorticity`]) and PSE ([`super::diffusion`]).
+//!
+//! A cell list: the particles binned on a uniform grid of square bins at least as wide as
+//! the search radius and stored sorted by bin, row by row, so that every point within the
+//! radius of a query lies in the 3 × 3 bins around it, which are three contiguous runs of
+//! the sorted arrays. The sums then run over those runs with a distance mask instead of a
+//! list of indices: no per-query allocation or sort, and loops that vectorise. (It replaced
+//! an R*-tree of the `rstar` crate, whose queries and index sorting were a third of a
+//! coupled step's library time on the convected vortex.)
+//!
+//! Each query visits its runs in a fixed order (bin rows upwards, points in bin order), so
+//! sums over them are bit-identical whatever the thread count.
 
-use rstar::primitives::GeomWithData;
-use rstar::RTree;
+use std::ops::Range;
 
-/// Fixed-radius neighbour search over a static set of 2D points (particle positions): a
-/// thin wrapper over an R*-tree of the `rstar` crate, bulk-loaded once per evaluation.
-/// Answers come sorted by point index, so sums over them run in a fixed order and are
-/// bit-identical whatever the thread count.
-///
-/// Why rstar and not kiddo: kiddo 4.2.1 panics on particle lattices, where many points
-/// share a coordinate — its mutable `KdTree` once more than 32 points share one (kiddo
-/// issues #78, #475) and its `ImmutableKdTree` in `optimize_stems` ("mid > len") on an
-/// 81×81 lattice. Lattices are exactly what scenes seed. rstar's bulk load splits by
-/// partitioning (select_nth), so equal coordinates and coincident points only make leaves of equal
-/// envelopes; the tests below cover an 81×81 lattice and 10,000 coincident points.
-pub(crate) struct Neighbours {
-    tree: RTree<GeomWithData<[f64; 2], u32>>,
-    /// Bounding box of the points (x_min, y_min, x_max, y_max).
-    bbox: [f64; 4],
+/// Particles binned for queries of one radius.
+#[derive(Debug, Clone)]
+pub(crate) struct CellList {
+    /// Lower-left corner of the bin grid and 1 / bin width.
+    x0: f64,
+    y0: f64,
+    inv_width: f64,
+    nbx: usize,
+    nby: usize,
+    /// Bin b holds the sorted points start[b]..start[b + 1].
+    start: Vec<u32>,
+    /// The points sorted by bin, and the original index of each.
+    pub(crate) x: Vec<f64>,
+    pub(crate) y: Vec<f64>,
+    pub(crate) index: Vec<u32>,
 }
 
-impl Neighbours {
-    /// Index points (x_i, y_i); the caller guarantees finite coordinates and
-    /// `x.len() == y.len()`.
+impl CellList {
+    /// Bin points (x_i, y_i) for queries of `radius` (> 0); the caller guarantees finite
+    /// coordinates and `x.len() == y.len()`.
     ///
     /// # Panics
     /// With more than `u32::MAX` points (over 100 GiB of particles, far past any run).
-    pub(crate) fn new(x: &[f64], y: &[f64]) -> Self {
+    pub(crate) fn new(x: &[f64], y: &[f64], radius: f64) -> Self {
         debug_assert_eq!(x.len(), y.len());
-        let points = x
-            .iter()
-            .zip(y)
-            .enumerate()
-            .map(|(i, (&xi, &yi))| GeomWithData::new([xi, yi], u32::try_from(i).expect("more than u32::MAX particles")))
-            .collect();
-        let bbox = x
-            .iter()
-            .zip(y)
-            .fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&xi, &yi)| {
-                [b[0].min(xi), b[1].min(yi), b[2].max(xi), b[3].max(yi)]
-            });
-        Neighbours { tree: RTree::bulk_load(points), bbox }
+        let n = u32::try_from(x.len()).expect("more than u32::MAX particles") as usize;
+        let [xmin, ymin, xmax, ymax] = bounding_box(x, y);
+        let (w_extent, h_extent) = ((xmax - xmin).max(0.0), (ymax - ymin).max(0.0));
+        // Bins of the search radius, but not more bins than a few per point: far-apart
+        // groups (two vortices, an outlier) would otherwise make the grid, not the points,
+        // the cost. Wider bins stay correct, the 3 × 3 block still covers the radius.
+        let cap = (4 * n + 16) as f64;
+        // A hair wider than the radius, so that rounding in the bin index never puts a
+        // point within the radius two bins away.
+        let mut width = radius * (1.0 + 1e-9);
+        if (w_extent / width + 1.0) * (h_extent / width + 1.0) > cap {
+            width = width.max(w_extent.max(h_extent) / (cap.sqrt() - 1.0));
+        }
+        let inv_width = 1.0 / width;
+        let nbx = (w_extent * inv_width) as usize + 1;
+        let nby = (h_extent * inv_width) as usize + 1;
+        let mut cells =
+            CellList { x0: xmin, y0: ymin, inv_width, nbx, nby, start: vec![0; nbx * nby + 1], x: vec![], y: vec![], index: vec![] };
+        // Counting sort by bin.
+        let bin: Vec<usize> = (0..n).map(|i| cells.bin_of(x[i], y[i])).collect();
+        for &b in &bin {
+            cells.start[b + 1] += 1;
+        }
+        for b in 0..nbx * nby {
+            cells.start[b + 1] += cells.start[b];
+        }
+        let mut next: Vec<u32> = cells.start[..nbx * nby].to_vec();
+        cells.index = vec![0; n];
+        for (i, &b) in bin.iter().enumerate() {
+            cells.index[next[b] as usize] = i as u32;
+            next[b] += 1;
+        }
+        cells.x = cells.index.iter().map(|&i| x[i as usize]).collect();
+        cells.y = cells.index.iter().map(|&i| y[i as usize]).collect();
+        cells
     }
 
-    /// Indices of the points strictly closer than `radius` to (qx, qy), written to `out`
-    /// (cleared first) in increasing order.
-    pub(crate) fn within(&self, qx: f64, qy: f64, radius: f64, out: &mut Vec<u32>) {
-        out.clear();
-        let r2 = radius * radius;
-        // Most targets of a coupled solver lie far from every particle: answer them from
-        // the bounding box without walking the tree.
-        let dx = (self.bbox[0] - qx).max(qx - self.bbox[2]).max(0.0);
-        let dy = (self.bbox[1] - qy).max(qy - self.bbox[3]).max(0.0);
-        if dx * dx + dy * dy >= r2 {
-            return;
+    fn bin_xy(&self, qx: f64, qy: f64) -> (usize, usize) {
+        let i = ((qx - self.x0) * self.inv_width).max(0.0) as usize;
+        let j = ((qy - self.y0) * self.inv_width).max(0.0) as usize;
+        (i.min(self.nbx - 1), j.min(self.nby - 1))
+    }
+
+    fn bin_of(&self, qx: f64, qy: f64) -> usize {
+        let (i, j) = self.bin_xy(qx, qy);
+        j * self.nbx + i
+    }
+
+    /// Gather a per-point quantity into the sorted order.
+    pub(crate) fn sorted(&self, values: &[f64]) -> Vec<f64> {
+        self.index.iter().map(|&i| values[i as usize]).collect()
+    }
+
+    /// The sorted points that may lie within the radius of (qx, qy): up to three runs, one
+    /// per bin row of the 3 × 3 block around the query's bin (a superset: the caller tests
+    /// the distance). Queries outside the grid by more than a bin get empty runs.
+    pub(crate) fn runs(&self, qx: f64, qy: f64) -> [Range<usize>; 3] {
+        let mut out = [0..0, 0..0, 0..0];
+        let (fx, fy) = ((qx - self.x0) * self.inv_width, (qy - self.y0) * self.inv_width);
+        if fx < -1.0 || fy < -1.0 || fx >= (self.nbx + 1) as f64 || fy >= (self.nby + 1) as f64 {
+            return out;
         }
-        // rstar keeps points at squared distance ≤ r2; the sum is rounded the same way as
-        // here, so the strict test below drops exactly the points on the circle.
-        let (mut lo, mut hi) = (u32::MAX, 0);
-        out.extend(self.tree.locate_within_distance([qx, qy], r2).filter_map(|p| {
-            let [px, py] = *p.geom();
-            let (dx, dy) = (qx - px, qy - py);
-            (dx * dx + dy * dy < r2).then(|| {
-                lo = lo.min(p.data);
-                hi = hi.max(p.data);
-                p.data
-            })
-        }));
-        // The tree returns points in spatial order, and sorting them took about a third of
-        // a PSE rate evaluation on a 3025-particle lattice. When the indices span few 64-bit words (lattices, where
-        // neighbours' indices are close), a bitmap orders them in one pass instead.
-        if out.len() < 32 || ((hi >> 6) - (lo >> 6)) as usize >= out.len() {
-            out.sort_unstable();
-            return;
+        let (i, j) = self.bin_xy(qx, qy);
+        let (i0, i1) = (i.saturating_sub(1), (i + 1).min(self.nbx - 1));
+        for (k, jj) in (j.saturating_sub(1)..=(j + 1).min(self.nby - 1)).enumerate() {
+            let row = jj * self.nbx;
+            out[k] = self.start[row + i0] as usize..self.start[row + i1 + 1] as usize;
         }
-        SCRATCH.with_borrow_mut(|words| {
-            let (first, last) = ((lo >> 6) as usize, (hi >> 6) as usize);
-            if words.len() <= last {
-                words.resize(last + 1, 0);
-            }
-            for &j in out.iter() {
-                words[(j >> 6) as usize] |= 1 << (j & 63);
-            }
-            out.clear();
-            // Every word is left zero again for the next query.
-            for (w, word) in words[first..=last].iter_mut().enumerate() {
-                let mut bits = std::mem::take(word);
-                while bits != 0 {
-                    out.push(((first + w) as u32) << 6 | bits.trailing_zeros());
-                    bits &= bits - 1;
-                }
-            }
-        });
+        out
     }
 }
 
-thread_local! {
-    /// Per-thread all-zero bitmap of point indices for [`Neighbours::within`].
-    static SCRATCH: std::cell::RefCell<Vec<u64>> = const { std::cell::RefCell::new(Vec::new()) };
+fn bounding_box(x: &[f64], y: &[f64]) -> [f64; 4] {
+    let b = x.iter().zip(y).fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&xi, &yi)| {
+        [b[0].min(xi), b[1].min(yi), b[2].max(xi), b[3].max(yi)]
+    });
+    if x.is_empty() {
+        [0.0; 4]
+    } else {
+        b
+    }
 }
 
 #[cfg(test)]
@@ -110,10 +131,23 @@ mod tests {
         (0..x.len()).filter(|&i| (qx - x[i]).powi(2) + (qy - y[i]).powi(2) < r * r).map(|i| i as u32).collect()
     }
 
+    /// The indices the runs of a cell list give within `r`, ascending.
+    fn within(c: &CellList, qx: f64, qy: f64, r: f64) -> Vec<u32> {
+        let mut got: Vec<u32> = c
+            .runs(qx, qy)
+            .into_iter()
+            .flatten()
+            .filter(|&k| (qx - c.x[k]).powi(2) + (qy - c.y[k]).powi(2) < r * r)
+            .map(|k| c.index[k])
+            .collect();
+        got.sort_unstable();
+        got
+    }
+
     #[test]
     fn neighbour_search_matches_brute_force_on_lattices_and_clouds() {
         // A lattice (many shared coordinates, exact distances equal to the radius), a
-        // coincident stack and far-away outliers.
+        // coincident stack and far-away outliers (which widen the bins).
         let (mut x, mut y) = (vec![], vec![]);
         for i in 0..60 {
             for j in 0..60 {
@@ -125,31 +159,30 @@ mod tests {
             x.push(1.0);
             y.push(1.0);
         }
-        x.extend([1e12, -3e15, 2.5]);
-        y.extend([-1e12, 7.0, 1e300]);
-        let tree = Neighbours::new(&x, &y);
-        let mut got = Vec::new();
-        let queries = [(1.0, 1.0), (0.05, 3.0), (-0.3, -0.3), (1e12, -1e12), (2.5, 1e300), (6.0, 6.0), (0.1, 0.3)];
-        for (qx, qy) in queries {
-            for rq in [0.25, 0.1, 0.1000001, 1e13] {
-                tree.within(qx, qy, rq, &mut got);
-                assert_eq!(got, brute_force(&x, &y, qx, qy, rq), "query ({qx}, {qy}) radius {rq}");
+        let lattice = x.len();
+        let queries = [(1.0, 1.0), (0.05, 3.0), (-0.3, -0.3), (6.0, 6.0), (0.1, 0.3), (5.95, -0.1), (9.0, 2.0)];
+        for outliers in [false, true] {
+            let (mut x, mut y) = (x[..lattice].to_vec(), y[..lattice].to_vec());
+            if outliers {
+                x.extend([1e12, -3e15, 2.5]);
+                y.extend([-1e12, 7.0, 1e300]);
+            }
+            for rq in [0.25, 0.1, 0.1000001] {
+                let c = CellList::new(&x, &y, rq);
+                for (qx, qy) in queries.iter().copied().chain([(1e12, -1e12), (2.5, 1e300)]) {
+                    assert_eq!(within(&c, qx, qy, rq), brute_force(&x, &y, qx, qy, rq), "({qx}, {qy}) radius {rq}");
+                }
             }
         }
     }
 
     #[test]
-    fn neighbour_search_survives_what_kiddo_panics_on() {
-        // 10,000 coincident points: kiddo's KdTree panics past 32 equal coordinates.
+    fn neighbour_search_handles_coincident_points_and_scrambled_lattices() {
         let (x, y) = (vec![0.5; 10_000], vec![-0.25; 10_000]);
-        let tree = Neighbours::new(&x, &y);
-        let mut got = Vec::new();
-        tree.within(0.5, -0.25, 1e-9, &mut got);
-        assert_eq!(got, (0..10_000).collect::<Vec<u32>>());
-        tree.within(0.5 + 2e-9, -0.25, 1e-9, &mut got);
-        assert!(got.is_empty());
+        let c = CellList::new(&x, &y, 1e-9);
+        assert_eq!(within(&c, 0.5, -0.25, 1e-9), (0..10_000).collect::<Vec<u32>>());
+        assert!(within(&c, 0.5 + 2e-9, -0.25, 1e-9).is_empty());
 
-        // An 81×81 lattice: kiddo's ImmutableKdTree panics in optimize_stems ("mid > len").
         let h = 0.02;
         let (mut x, mut y) = (vec![], vec![]);
         for i in -40..=40 {
@@ -158,31 +191,25 @@ mod tests {
                 y.push(j as f64 * h);
             }
         }
-        let tree = Neighbours::new(&x, &y);
-        for k in (0..x.len()).step_by(97) {
-            for r in [h, 3.0 * h, 5.68 * h] {
-                // Queries on lattice points (ties at the radius) and between them.
-                for (qx, qy) in [(x[k], y[k]), (x[k] + 0.5 * h, y[k] - 0.3 * h)] {
-                    tree.within(qx, qy, r, &mut got);
-                    assert_eq!(got, brute_force(&x, &y, qx, qy, r), "query ({qx}, {qy}) radius {r}");
+        let n = x.len();
+        let perm: Vec<usize> = (0..n).map(|k| k * 1231 % n).collect();
+        let (xs, ys): (Vec<f64>, Vec<f64>) = perm.iter().map(|&k| (x[k], y[k])).unzip();
+        for r in [h, 3.0 * h, 5.68 * h, 20.0 * h] {
+            let c = CellList::new(&xs, &ys, r);
+            for k in (0..n).step_by(89) {
+                for (qx, qy) in [(xs[k], ys[k]), (xs[k] + 0.5 * h, ys[k] - 0.3 * h)] {
+                    assert_eq!(within(&c, qx, qy, r), brute_force(&xs, &ys, qx, qy, r), "query {k} radius {r}");
                 }
             }
         }
         // An interior lattice point's neighbours within 1.5 h: itself and its 8 around it.
-        tree.within(0.0, 0.0, 1.5 * h, &mut got);
-        assert_eq!(got.len(), 9);
+        let c = CellList::new(&x, &y, 1.5 * h);
+        assert_eq!(within(&c, 0.0, 0.0, 1.5 * h).len(), 9);
+    }
 
-        // The same lattice with scrambled indices (neighbours' indices far apart, as after
-        // convection), which orders the answers by sorting rather than by bitmap.
-        let n = x.len();
-        let perm: Vec<usize> = (0..n).map(|k| k * 1231 % n).collect();
-        let (xs, ys): (Vec<f64>, Vec<f64>) = perm.iter().map(|&k| (x[k], y[k])).unzip();
-        let tree = Neighbours::new(&xs, &ys);
-        for k in (0..n).step_by(89) {
-            for r in [3.0 * h, 5.68 * h, 20.0 * h] {
-                tree.within(xs[k], ys[k], r, &mut got);
-                assert_eq!(got, brute_force(&xs, &ys, xs[k], ys[k], r), "scrambled query {k} radius {r}");
-            }
-        }
+    #[test]
+    fn an_empty_set_answers_nothing() {
+        let c = CellList::new(&[], &[], 0.1);
+        assert!(c.runs(0.0, 0.0).iter().all(|r| r.is_empty()));
     }
 }

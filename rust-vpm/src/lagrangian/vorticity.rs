@@ -4,14 +4,15 @@
 //! Both are sums of Gaussians, e^(−r²/(2σ²)) times a polynomial, so unlike the velocity
 //! (Eq. 9, a 1/r far field) they are short-ranged: a particle farther than the cutoff of
 //! [`kernel::gaussian_cutoff_radius`] contributes less than `tol` relative to its peak, and
-//! a neighbour search over the particles ([`Neighbours`]) finds the few that matter. No FMM
-//! is needed.
+//! a cell list of the particles ([`CellList`]) finds the few that matter. No FMM is needed.
 //!
-//! Each target sums its neighbours in increasing particle index, so the result does not
-//! depend on the thread count or on the tree's internal order.
+//! Each target sums its candidates in the cell list's fixed order, with a distance mask
+//! that keeps the loops branch-free and vectorised, so the result does not depend on the
+//! thread count. Targets farther than the cutoff from the particles' bounding box, most of a
+//! mesh, cost one comparison.
 
 use crate::error::{Result, VpmError};
-use crate::lagrangian::neighbours::Neighbours;
+use crate::lagrangian::neighbours::CellList;
 use crate::particles::Particles;
 use crate::velocity::direct::Sources;
 use crate::velocity::evaluate::validate_targets;
@@ -31,22 +32,14 @@ fn check_inputs(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<()> {
 /// are skipped: each skipped term is below `tol` times that particle's peak vorticity.
 pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<Vec<f64>> {
     check_inputs(p, tx, ty, tol)?;
-    if p.is_empty() {
-        return Ok(vec![0.0; tx.len()]);
-    }
-    let src = Sources::from_particles(p);
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, false);
-    let tree = Neighbours::new(&p.x, &p.y);
-    Ok((0..tx.len())
-        .into_par_iter()
-        .map_init(Vec::new, |near, i| {
-            tree.within(tx[i], ty[i], r_cut, near);
-            near.iter()
-                .map(|&j| {
-                    let j = j as usize;
-                    kernel::vorticity(tx[i] - src.x[j], ty[i] - src.y[j], src.k[j], src.a[j])
-                })
-                .sum()
+    let near = Near::new(p, r_cut);
+    Ok(tx
+        .par_iter()
+        .zip(ty)
+        .with_min_len(256)
+        .map(|(&qx, &qy)| {
+            near.sum(qx, qy, |dx, dy, k, a| [kernel::vorticity(dx, dy, k, a)])[0]
         })
         .collect())
 }
@@ -59,27 +52,62 @@ pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<V
 /// with q = r²/(2σ²) bounds the skipped terms relative to their peak.
 pub fn laplacian_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<(Vec<f64>, Vec<f64>)> {
     check_inputs(p, tx, ty, tol)?;
-    if p.is_empty() {
-        return Ok((vec![0.0; tx.len()], vec![0.0; tx.len()]));
-    }
-    let src = Sources::from_particles(p);
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, true);
-    let tree = Neighbours::new(&p.x, &p.y);
-    let pairs: Vec<(f64, f64)> = (0..tx.len())
-        .into_par_iter()
-        .map_init(Vec::new, |near, i| {
-            tree.within(tx[i], ty[i], r_cut, near);
-            let (mut lx, mut ly) = (0.0, 0.0);
-            for &j in near.iter() {
-                let j = j as usize;
-                let (a, b) = kernel::laplacian(tx[i] - src.x[j], ty[i] - src.y[j], src.k[j], src.a[j]);
-                lx += a;
-                ly += b;
-            }
-            (lx, ly)
+    let near = Near::new(p, r_cut);
+    let pairs: Vec<[f64; 2]> = tx
+        .par_iter()
+        .zip(ty)
+        .with_min_len(256)
+        .map(|(&qx, &qy)| {
+            near.sum(qx, qy, |dx, dy, k, a| {
+                let (lx, ly) = kernel::laplacian(dx, dy, k, a);
+                [lx, ly]
+            })
         })
         .collect();
-    Ok(pairs.into_iter().unzip())
+    Ok(pairs.into_iter().map(|[a, b]| (a, b)).unzip())
+}
+
+/// The particles as a cell list for one cutoff, with their kernel factors in its order.
+struct Near {
+    cells: CellList,
+    src: Sources,
+    r2_cut: f64,
+    /// The particles' bounding box grown by the cutoff: targets outside it get zero.
+    reach: [f64; 4],
+}
+
+impl Near {
+    fn new(p: &Particles, r_cut: f64) -> Self {
+        let cells = CellList::new(&p.x, &p.y, r_cut);
+        let s = Sources::from_particles(p);
+        let src = Sources { x: cells.x.clone(), y: cells.y.clone(), k: cells.sorted(&s.k), a: cells.sorted(&s.a) };
+        let [x0, y0, x1, y1] = if p.is_empty() { [0.0; 4] } else { p.bounding_box() };
+        let reach = if p.is_empty() { [1.0, 1.0, -1.0, -1.0] } else { [x0 - r_cut, y0 - r_cut, x1 + r_cut, y1 + r_cut] };
+        Near { cells, src, r2_cut: r_cut * r_cut, reach }
+    }
+
+    /// Σ over the particles strictly within the cutoff of (qx, qy) of `term(dx, dy, k, a)`.
+    #[inline(always)]
+    fn sum<const C: usize>(&self, qx: f64, qy: f64, term: impl Fn(f64, f64, f64, f64) -> [f64; C]) -> [f64; C] {
+        let mut acc = [0.0; C];
+        let [x0, y0, x1, y1] = self.reach;
+        if qx < x0 || qx > x1 || qy < y0 || qy > y1 {
+            return acc;
+        }
+        let s = &self.src;
+        for run in self.cells.runs(qx, qy) {
+            for j in run {
+                let (dx, dy) = (qx - s.x[j], qy - s.y[j]);
+                let t = term(dx, dy, s.k[j], s.a[j]);
+                let inside = dx * dx + dy * dy < self.r2_cut;
+                for c in 0..C {
+                    acc[c] += if inside { t[c] } else { 0.0 };
+                }
+            }
+        }
+        acc
+    }
 }
 
 /// Relative L2 difference ‖a − b‖₂ / ‖b‖₂ (0 when both are zero, ∞ when only `b` is).
