@@ -6,6 +6,8 @@
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rust_vpm::velocity::direct::{direct_sum, Sources};
+use rust_vpm::velocity::evaluate::Strength;
+use rust_vpm::velocity::rate::{direct_rate_sum, RateSources};
 use rust_vpm::{induce, EvalOptions, Method, MethodUsed, Particles};
 
 const TOLS: [f64; 3] = [1e-3, 1e-6, 1e-10];
@@ -203,13 +205,26 @@ fn compact_cloud_on_a_large_mesh() {
     let reference = direct_sum(&Sources::from_particles(&p), &tx, &ty, true);
     let scale = reference.chunks(6).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max);
     let q: Vec<f64> = p.gamma.iter().map(|g| 0.5 * g).collect();
-    let evs =
-        rust_vpm::velocity::evaluate::induce_many(&p, &[(&p.gamma, true), (&q, false)], &tx, &ty, 1e-6, Method::Fmm)
-            .unwrap();
+    // The rate set (∂û/∂t by the chain rule) of particles moving with the free stream
+    // and spinning, their circulation changing: against its direct sum.
+    let n = p.len();
+    let dgamma: Vec<f64> = (0..n).map(|j| (j as f64 * 0.37).sin()).collect();
+    let up: Vec<f64> = (0..n).map(|j| 1.0 - 3.0 * p.y[j]).collect();
+    let vp: Vec<f64> = (0..n).map(|j| 3.0 * p.x[j]).collect();
+    let sets = [
+        Strength::Field { gamma: &p.gamma, gradient: true },
+        Strength::Field { gamma: &q, gradient: false },
+        Strength::Rate { gamma: &p.gamma, dgamma: &dgamma, u: &up, v: &vp },
+    ];
+    let evs = rust_vpm::velocity::evaluate::induce_many(&p, &sets, &tx, &ty, 1e-6, Method::Fmm).unwrap();
+    let rate = direct_rate_sum(&RateSources::new(&p, &dgamma, &up, &vp, None), &tx, &ty);
+    let rate_scale = rate.chunks(2).map(|c| c[0].hypot(c[1])).fold(0.0, f64::max);
     for k in 0..tx.len() {
         let (u, v) = (reference[6 * k], reference[6 * k + 1]);
         let e0 = (evs[0].induced.u[k] - u).hypot(evs[0].induced.v[k] - v);
         let e1 = (evs[1].induced.u[k] - 0.5 * u).hypot(evs[1].induced.v[k] - 0.5 * v);
         assert!(e0 <= 1e-6 * scale && e1 <= 1e-6 * scale, "target {k}: errors {e0:e}, {e1:e} of max |u| {scale:e}");
+        let e2 = (evs[2].induced.u[k] - rate[2 * k]).hypot(evs[2].induced.v[k] - rate[2 * k + 1]);
+        assert!(e2 <= 1e-6 * rate_scale, "target {k}: rate error {e2:e} of max |du/dt| {rate_scale:e}");
     }
 }

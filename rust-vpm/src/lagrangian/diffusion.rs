@@ -19,8 +19,8 @@
 use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::CellList;
-use crate::velocity::kernel;
 use crate::particles::Particles;
+use crate::velocity::kernel;
 use rayon::prelude::*;
 use serde::Deserialize;
 

@@ -55,8 +55,17 @@ impl CellList {
         let inv_width = 1.0 / width;
         let nbx = (w_extent * inv_width) as usize + 1;
         let nby = (h_extent * inv_width) as usize + 1;
-        let mut cells =
-            CellList { x0: xmin, y0: ymin, inv_width, nbx, nby, start: vec![0; nbx * nby + 1], x: vec![], y: vec![], index: vec![] };
+        let mut cells = CellList {
+            x0: xmin,
+            y0: ymin,
+            inv_width,
+            nbx,
+            nby,
+            start: vec![0; nbx * nby + 1],
+            x: vec![],
+            y: vec![],
+            index: vec![],
+        };
         // Counting sort by bin.
         let bin: Vec<usize> = (0..n).map(|i| cells.bin_of(x[i], y[i])).collect();
         for &b in &bin {
@@ -112,9 +121,10 @@ impl CellList {
 }
 
 fn bounding_box(x: &[f64], y: &[f64]) -> [f64; 4] {
-    let b = x.iter().zip(y).fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&xi, &yi)| {
-        [b[0].min(xi), b[1].min(yi), b[2].max(xi), b[3].max(yi)]
-    });
+    let b =
+        x.iter().zip(y).fold([f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY], |b, (&xi, &yi)| {
+            [b[0].min(xi), b[1].min(yi), b[2].max(xi), b[3].max(yi)]
+        });
     if x.is_empty() {
         [0.0; 4]
     } else {

@@ -38,9 +38,7 @@ pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<V
         .par_iter()
         .zip(ty)
         .with_min_len(256)
-        .map(|(&qx, &qy)| {
-            near.sum(qx, qy, |dx, dy, k, a| [kernel::vorticity(dx, dy, k, a)])[0]
-        })
+        .map(|(&qx, &qy)| near.sum(qx, qy, |dx, dy, k, a| [kernel::vorticity(dx, dy, k, a)])[0])
         .collect())
 }
 
@@ -83,7 +81,8 @@ impl Near {
         let s = Sources::from_particles(p);
         let src = Sources { x: cells.x.clone(), y: cells.y.clone(), k: cells.sorted(&s.k), a: cells.sorted(&s.a) };
         let [x0, y0, x1, y1] = if p.is_empty() { [0.0; 4] } else { p.bounding_box() };
-        let reach = if p.is_empty() { [1.0, 1.0, -1.0, -1.0] } else { [x0 - r_cut, y0 - r_cut, x1 + r_cut, y1 + r_cut] };
+        let reach =
+            if p.is_empty() { [1.0, 1.0, -1.0, -1.0] } else { [x0 - r_cut, y0 - r_cut, x1 + r_cut, y1 + r_cut] };
         Near { cells, src, r2_cut: r_cut * r_cut, reach }
     }
 

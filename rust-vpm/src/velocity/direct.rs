@@ -168,12 +168,20 @@ impl Sources {
         self.k.clear();
         self.a.clear();
     }
+
+    /// Append the sources `r` of `other`.
+    pub fn extend_from(&mut self, other: &Sources, r: std::ops::Range<usize>) {
+        self.x.extend_from_slice(&other.x[r.clone()]);
+        self.y.extend_from_slice(&other.y[r.clone()]);
+        self.k.extend_from_slice(&other.k[r.clone()]);
+        self.a.extend_from_slice(&other.a[r]);
+    }
 }
 
 /// The block of up to [`LANES`] targets from `start`: its size and coordinates, a short
 /// block padded with its last target (whose extra results are computed and discarded).
 #[inline(always)]
-fn load_block(tx: &[f64], ty: &[f64], start: usize) -> (usize, [f64; LANES], [f64; LANES]) {
+pub(crate) fn load_block(tx: &[f64], ty: &[f64], start: usize) -> (usize, [f64; LANES], [f64; LANES]) {
     let n = (tx.len() - start).min(LANES);
     let mut bx = [tx[start + n - 1]; LANES];
     let mut by = [ty[start + n - 1]; LANES];

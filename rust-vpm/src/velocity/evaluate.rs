@@ -6,7 +6,10 @@ use crate::error::{Result, VpmError};
 use crate::particles::Particles;
 use crate::velocity::direct::{self, Sources};
 use crate::velocity::fmm;
+pub use crate::velocity::fmm::strength::Strength;
+use crate::velocity::kernel;
 use crate::velocity::options::{EvalOptions, Method};
+use crate::velocity::rate::{self, RateSources};
 use crate::velocity::result::{Evaluation, Induced, MethodUsed, Timings};
 use std::time::Instant;
 
@@ -60,12 +63,13 @@ pub fn induce(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOptions)
     fmm::evaluate(particles, tx, ty, opts)
 }
 
-/// [`induce`] for several strength sets of the same particles at the same targets, each
-/// `(strengths, gradient)`; the FMM builds its tree once for all (see
-/// [`fmm::evaluate_many`]). Strength sets must have one finite value per particle.
+/// [`induce`] for several strength sets of the same particles at the same targets (fields
+/// of other strengths, or ∂û/∂t by the chain rule, see [`Strength`]); the FMM builds its
+/// tree once for all (see [`fmm::evaluate_many`]). Every column of a set must have one
+/// finite value per particle.
 pub fn induce_many(
     particles: &Particles,
-    strengths: &[(&[f64], bool)],
+    strengths: &[Strength],
     tx: &[f64],
     ty: &[f64],
     tol: f64,
@@ -74,12 +78,14 @@ pub fn induce_many(
     EvalOptions { tol, gradient: false, method }.validate()?;
     particles.validate()?;
     validate_targets(tx, ty)?;
-    for &(q, _) in strengths {
-        if q.len() != particles.len() {
-            return Err(VpmError::LengthMismatch { what: "strengths", got: q.len(), expected: particles.len() });
-        }
-        if let Some(i) = q.iter().position(|v| !v.is_finite()) {
-            return Err(VpmError::InvalidParticle { index: i, field: "strength", value: q[i], reason: "not finite" });
+    for set in strengths {
+        for (what, q) in set.columns() {
+            if q.len() != particles.len() {
+                return Err(VpmError::LengthMismatch { what, got: q.len(), expected: particles.len() });
+            }
+            if let Some(i) = q.iter().position(|v| !v.is_finite()) {
+                return Err(VpmError::InvalidParticle { index: i, field: what, value: q[i], reason: "not finite" });
+            }
         }
     }
     let use_direct = match method {
@@ -88,17 +94,34 @@ pub fn induce_many(
         Method::Auto => prefer_direct(particles.len(), tx.len()),
     };
     if use_direct || particles.is_empty() || tx.is_empty() {
-        return strengths
-            .iter()
-            .map(|&(q, gradient)| {
-                let p = Particles { gamma: q.to_vec(), ..particles.clone() };
-                induce(&p, tx, ty, &EvalOptions { tol, gradient, method: Method::Direct })
-            })
-            .collect();
+        return strengths.iter().map(|set| direct_set(particles, set, tx, ty)).collect();
     }
-    let gradient = strengths.iter().any(|s| s.1);
+    let gradient = strengths.iter().any(|s| !matches!(s, Strength::Field { gradient: false, .. }));
     let params = fmm::FmmParams::for_tolerance(tol, gradient, particles.sigma_max());
     Ok(fmm::evaluate_many(particles, strengths, tx, ty, &params))
+}
+
+/// One strength set by direct summation.
+fn direct_set(particles: &Particles, set: &Strength, tx: &[f64], ty: &[f64]) -> Result<Evaluation> {
+    let t0 = Instant::now();
+    let (vals, gradient) = match *set {
+        Strength::Field { gamma, gradient } => {
+            let src = Sources {
+                k: gamma.iter().map(|g| g * kernel::INV_2PI).collect(),
+                ..Sources::from_particles(particles)
+            };
+            (direct::direct_sum(&src, tx, ty, gradient), gradient)
+        }
+        Strength::Rate { dgamma, u, v, gamma } => {
+            let p = Particles { gamma: gamma.to_vec(), ..particles.clone() };
+            (rate::direct_rate_sum(&RateSources::new(&p, dgamma, u, v, None), tx, ty), false)
+        }
+    };
+    Ok(Evaluation {
+        induced: Induced::from_interleaved(&vals, gradient),
+        method: MethodUsed::Direct,
+        timings: Timings { tree: 0.0, evaluate: t0.elapsed().as_secs_f64() },
+    })
 }
 
 /// Self-induced velocity û_p of the particles (targets = particle positions).

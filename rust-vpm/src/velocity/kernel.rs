@@ -136,6 +136,38 @@ pub fn velocity_gradient(dx: f64, dy: f64, k: f64, a: f64) -> [f64; 6] {
     [-k * dy * f, k * dx * f, -kdf2 * dx * dy, -k * f - kdf2 * dy * dy, k * f + kdf2 * dx * dx, kdf2 * dx * dy]
 }
 
+/// ∂u/∂t at a fixed point x of one moving particle (Eqs. 20–22): with u = k G(x − x_j),
+/// G = F(r²)(−dy, dx), d/dt = k̇ G − k (u_j ∂_x + v_j ∂_y) G, where k̇ = Γ̇/(2π) and
+/// (u_j, v_j) = dx_j/dt; the derivatives of G are those of [`velocity_gradient`]. Returns
+/// (∂u/∂t, ∂v/∂t).
+#[inline(always)]
+pub fn velocity_rate(dx: f64, dy: f64, k: f64, a: f64, kdot: f64, uj: f64, vj: f64) -> (f64, f64) {
+    const TINY: f64 = 1e-300;
+    let r2 = dx * dx + dy * dy + TINY;
+    let omg = one_minus_exp_neg(a * r2);
+    let inv_r2 = 1.0 / r2;
+    let f = omg * inv_r2;
+    let df2 = 2.0 * (a * (1.0 - omg) - f) * inv_r2;
+    rate_of_g(dx, dy, k, kdot, uj, vj, f, df2)
+}
+
+/// [`velocity_rate`] of a point vortex (F = 1/r², F' = −1/r⁴): the far part of a sum.
+#[inline(always)]
+pub fn velocity_rate_point(dx: f64, dy: f64, k: f64, kdot: f64, uj: f64, vj: f64) -> (f64, f64) {
+    let inv = 1.0 / (dx * dx + dy * dy);
+    rate_of_g(dx, dy, k, kdot, uj, vj, inv, -2.0 * inv * inv)
+}
+
+/// k̇ G − k (u_j ∂_x G + v_j ∂_y G) from F and 2F'.
+#[inline(always)]
+fn rate_of_g(dx: f64, dy: f64, k: f64, kdot: f64, uj: f64, vj: f64, f: f64, df2: f64) -> (f64, f64) {
+    // ∂_x G_u = −2 dx dy F', ∂_y G_u = −(F + 2 dy² F'), ∂_x G_v = F + 2 dx² F', ∂_y G_v = 2 dx dy F'
+    let dxy = df2 * dx * dy;
+    let du = -kdot * dy * f + k * (uj * dxy + vj * (f + df2 * dy * dy));
+    let dv = kdot * dx * f - k * (uj * (f + df2 * dx * dx) + vj * dxy);
+    (du, dv)
+}
+
 /// Particle vorticity (Eqs. 4–6): Γ ζ_σ(r) = Γ/(2πσ²) e^(−r²/(2σ²)) = 2 k a e^(−a r²).
 #[inline(always)]
 pub fn vorticity(dx: f64, dy: f64, k: f64, a: f64) -> f64 {

@@ -6,7 +6,7 @@ use crate::coupling::sources::{ParticleRates, Wants};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::vorticity::{laplacian_at, vorticity_at};
 use crate::particles::Particles;
-use crate::velocity::evaluate::{induce, induce_many, validate_targets};
+use crate::velocity::evaluate::{induce, induce_many, validate_targets, Strength};
 use crate::velocity::options::{EvalOptions, Method};
 use crate::velocity::result::{Evaluation, Gradient, Induced};
 
@@ -205,8 +205,9 @@ impl PointSet {
 /// û with ∇û, and (∂û/∂t, ∂v̂/∂t).
 type FieldAndDdt = (Induced, (Vec<f64>, Vec<f64>));
 
-/// û with ∇û, and ∂û/∂t by the chain rule (module notes), at the targets: four strength
-/// sets of the same particles, Γ and Γu, Γv (with gradients) and Γ̇, on one FMM tree.
+/// û with ∇û, and ∂û/∂t by the chain rule (module notes), at the targets: two strength
+/// sets of the same particles on one FMM tree, Γ with the gradient and the rate set of
+/// `velocity::rate`, whose expansions are the time derivatives of Γ's.
 fn field_and_chain_rule_ddt(
     particles: &Particles,
     r: ParticleRates,
@@ -215,24 +216,13 @@ fn field_and_chain_rule_ddt(
     tol: f64,
     method: Method,
 ) -> Result<FieldAndDdt> {
-    let n = particles.len();
-    for (what, len) in [("particle u", r.u.len()), ("particle v", r.v.len()), ("particle dgamma", r.dgamma.len())] {
-        if len != n {
-            return Err(VpmError::LengthMismatch { what, got: len, expected: n });
-        }
-    }
     let g = &particles.gamma;
-    let gu: Vec<f64> = (0..n).map(|i| g[i] * r.u[i]).collect();
-    let gv: Vec<f64> = (0..n).map(|i| g[i] * r.v[i]).collect();
-    let sets: [(&[f64], bool); 4] = [(g, true), (&gu, true), (&gv, true), (r.dgamma, false)];
-    let [base, a, b, c]: [Evaluation; 4] = induce_many(particles, &sets, tx, ty, tol, method)?
+    let sets =
+        [Strength::Field { gamma: g, gradient: true }, Strength::Rate { gamma: g, dgamma: r.dgamma, u: r.u, v: r.v }];
+    let [field, rate]: [Evaluation; 2] = induce_many(particles, &sets, tx, ty, tol, method)?
         .try_into()
-        .map_err(|_| VpmError::InvalidOption { name: "strength sets", value: "4".into(), reason: "internal".into() })?;
-    let (ga, gb) = (a.induced.gradient.unwrap_or_default(), b.induced.gradient.unwrap_or_default());
-    let c = c.induced;
-    let dudt = (0..tx.len()).map(|k| c.u[k] - ga.dudx[k] - gb.dudy[k]).collect();
-    let dvdt = (0..tx.len()).map(|k| c.v[k] - ga.dvdx[k] - gb.dvdy[k]).collect();
-    Ok((base.induced, (dudt, dvdt)))
+        .map_err(|_| VpmError::InvalidOption { name: "strength sets", value: "2".into(), reason: "internal".into() })?;
+    Ok((field.induced, (rate.induced.u, rate.induced.v)))
 }
 
 #[cfg(test)]

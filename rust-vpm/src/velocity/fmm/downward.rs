@@ -3,17 +3,18 @@
 
 use crate::velocity::fmm::expansions::{self as ex, Binomials, M2lScratch};
 use crate::velocity::fmm::lists::InteractionLists;
+use crate::velocity::fmm::strength::Sorted;
 use crate::velocity::fmm::tree::{Tree, NONE};
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
 
 /// The local expansion of every box (order `p`, box after box) from the multipoles `m` of
-/// [`super::upward::upward_pass`] and the source strengths `gamma` in the tree's order;
+/// [`super::upward::upward_pass`] and the strength set `set` in the tree's order;
 /// level by level downwards, so a parent's local is complete before its children use it.
-pub fn downward_pass(
+pub(super) fn downward_pass(
     tree: &Tree,
     lists: &InteractionLists,
-    gamma: &[f64],
+    set: &Sorted,
     m: &[C64],
     p: usize,
     binom: &Binomials,
@@ -32,7 +33,7 @@ pub fn downward_pass(
                 }
                 l2l_from_parent(tree, parents, b, p, binom, lb);
                 m2l_from_v_list(tree, lists, m, b, p, binom, scratch, lb);
-                p2l_from_x_list(tree, lists, gamma, b, lb);
+                p2l_from_x_list(tree, lists, set, b, lb);
             },
         );
     }
@@ -72,10 +73,9 @@ fn m2l_from_v_list(
 }
 
 /// P2L: add the sources of box `b`'s far X-list pairs straight to its local expansion `lb`.
-fn p2l_from_x_list(tree: &Tree, lists: &InteractionLists, gamma: &[f64], b: usize, lb: &mut [C64]) {
+fn p2l_from_x_list(tree: &Tree, lists: &InteractionLists, set: &Sorted, b: usize, lb: &mut [C64]) {
     let bx = &tree.boxes[b];
     for &c in lists.p2l.of(b) {
-        let r = tree.boxes[c as usize].src.clone();
-        ex::p2l(&tree.sx[r.clone()], &tree.sy[r.clone()], &gamma[r], bx.cx, bx.cy, bx.half, lb);
+        set.p2l(tree.boxes[c as usize].src.clone(), &tree.sx, &tree.sy, bx.cx, bx.cy, bx.half, lb);
     }
 }

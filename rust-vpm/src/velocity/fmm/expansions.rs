@@ -84,6 +84,65 @@ pub fn p2m(x: &[f64], y: &[f64], gamma: &[f64], cx: f64, cy: f64, rho: f64, m: &
     }
 }
 
+/// P2M of the rate set (`velocity::rate`): the time derivative of Eq. 18's coefficients as
+/// the sources move at ż_j = u_j + i v_j and their charges change at ċ_j = −iΓ̇_j/(2π),
+/// ȧ_k = Σ_j ċ_j d_j^k + k c_j ż_j d_j^(k−1) with d_j = z_j − z_c (scaled: Ṁ_k = ȧ_k/ρ^k).
+pub fn p2m_rate(
+    x: &[f64],
+    y: &[f64],
+    gamma: &[f64],
+    dgamma: &[f64],
+    u: &[f64],
+    v: &[f64],
+    cx: f64,
+    cy: f64,
+    rho: f64,
+    m: &mut [C64],
+) {
+    let inv = 1.0 / rho;
+    for j in 0..x.len() {
+        let w = C64::new((x[j] - cx) * inv, (y[j] - cy) * inv);
+        let zdot = C64::new(u[j], v[j]) * inv;
+        // t = ċ w^k, s = c ż/ρ w^(k−1) (s for k = 0 is multiplied by 0)
+        let mut t = charge(dgamma[j]);
+        let mut s = charge(gamma[j]) * zdot;
+        m[0] += t;
+        for (k, mk) in m.iter_mut().enumerate().skip(1) {
+            t *= w;
+            *mk += t + s * (k as f64);
+            s *= w;
+        }
+    }
+}
+
+/// P2L of the rate set: the time derivative of [`p2l`]'s coefficients,
+/// d/dt [−c/s^(l+1)] ρ^l = (−ċ/s^(l+1) + (l + 1) c ż/s^(l+2)) ρ^l with s = z_j − z_L.
+pub fn p2l_rate(
+    x: &[f64],
+    y: &[f64],
+    gamma: &[f64],
+    dgamma: &[f64],
+    u: &[f64],
+    v: &[f64],
+    cx: f64,
+    cy: f64,
+    rho: f64,
+    l: &mut [C64],
+) {
+    for j in 0..x.len() {
+        let s = C64::new(x[j] - cx, y[j] - cy);
+        let inv_s = 1.0 / s;
+        let ratio = inv_s * rho;
+        let mut a = -charge(dgamma[j]) * inv_s;
+        let mut b = charge(gamma[j]) * C64::new(u[j], v[j]) * inv_s * inv_s;
+        for (n, lk) in l.iter_mut().enumerate() {
+            *lk += a + b * ((n + 1) as f64);
+            a *= ratio;
+            b *= ratio;
+        }
+    }
+}
+
 /// d⁰, d¹, …, d^(p−1).
 fn powers(d: C64, p: usize) -> Vec<C64> {
     std::iter::successors(Some(C64::new(1.0, 0.0)), |&x| Some(x * d)).take(p).collect()
@@ -314,6 +373,46 @@ mod tests {
         let (w, dw) = direct(&src, z);
         let (wl, dwl) = l2p(&l2, zl, h, z, true);
         assert!(rel(wl, w) < 1e-9 && rel(dwl, dw) < 1e-8, "{} {}", rel(wl, w), rel(dwl, dw));
+    }
+
+    #[test]
+    fn rate_expansions_are_the_time_derivatives_of_the_field_expansions() {
+        // p2m/p2l of the sources moved by ±dt, differenced, against p2m_rate/p2l_rate.
+        let p = 16;
+        let src = cluster(0.25, -0.25, 0.2);
+        let (xs, ys, gs): (Vec<f64>, Vec<f64>, Vec<f64>) =
+            (src.iter().map(|s| s.0).collect(), src.iter().map(|s| s.1).collect(), src.iter().map(|s| s.2).collect());
+        let n = xs.len();
+        let dg: Vec<f64> = (0..n).map(|j| (j as f64 * 0.9).sin()).collect();
+        let u: Vec<f64> = (0..n).map(|j| 1.0 + (j as f64 * 0.4).cos()).collect();
+        let v: Vec<f64> = (0..n).map(|j| -0.5 + (j as f64 * 1.7).sin()).collect();
+        let dt = 1e-6;
+        let at = |s: f64| -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+            (
+                (0..n).map(|j| xs[j] + s * dt * u[j]).collect(),
+                (0..n).map(|j| ys[j] + s * dt * v[j]).collect(),
+                (0..n).map(|j| gs[j] + s * dt * dg[j]).collect(),
+            )
+        };
+        let ((xp, yp, gp), (xm, ym, gm)) = (at(1.0), at(-1.0));
+        for (local, (cx, cy, rho)) in [(false, (0.25, -0.25, 0.25)), (true, (2.5, 1.5, 0.5))] {
+            let (mut plus, mut minus, mut rate) =
+                (vec![C64::new(0.0, 0.0); p], vec![C64::new(0.0, 0.0); p], vec![C64::new(0.0, 0.0); p]);
+            if local {
+                p2l(&xp, &yp, &gp, cx, cy, rho, &mut plus);
+                p2l(&xm, &ym, &gm, cx, cy, rho, &mut minus);
+                p2l_rate(&xs, &ys, &gs, &dg, &u, &v, cx, cy, rho, &mut rate);
+            } else {
+                p2m(&xp, &yp, &gp, cx, cy, rho, &mut plus);
+                p2m(&xm, &ym, &gm, cx, cy, rho, &mut minus);
+                p2m_rate(&xs, &ys, &gs, &dg, &u, &v, cx, cy, rho, &mut rate);
+            }
+            let scale = rate.iter().fold(0.0f64, |a, c| a.max(c.norm()));
+            for k in 0..p {
+                let fd = (plus[k] - minus[k]) / (2.0 * dt);
+                assert!((fd - rate[k]).norm() < 1e-7 * scale, "local {local} term {k}: {fd} vs {}", rate[k]);
+            }
+        }
     }
 
     #[test]

@@ -4,6 +4,7 @@
 
 use crate::particles::Particles;
 use crate::velocity::fmm::expansions as ex;
+use crate::velocity::fmm::strength::Strength;
 use crate::velocity::result::{Evaluation, Gradient, Induced, Timings};
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
@@ -60,7 +61,7 @@ impl FarCloud {
     pub(super) fn far_values(
         &self,
         particles: &Particles,
-        strengths: &[(&[f64], bool)],
+        strengths: &[Strength],
         tx: &[f64],
         ty: &[f64],
         order: usize,
@@ -76,9 +77,9 @@ impl FarCloud {
             (0..=p).map(|k| if k < 3 { 0.0 } else { tol_of_order.powf(1.0 / (k - 2) as f64) }).collect();
         let multipoles: Vec<Vec<C64>> = strengths
             .iter()
-            .map(|&(strength, _)| {
+            .map(|set| {
                 let mut m = vec![C64::new(0.0, 0.0); p];
-                ex::p2m(&particles.x, &particles.y, strength, zc.re, zc.im, radius, &mut m);
+                set.p2m(&particles.x, &particles.y, zc.re, zc.im, radius, &mut m);
                 m
             })
             .collect();
@@ -89,8 +90,8 @@ impl FarCloud {
             let z = C64::new(tx[k], ty[k]);
             let ratio = radius / (z - zc).norm();
             let terms = (3..=p).find(|&t| ratio <= ratio_for_terms[t]).unwrap_or(p);
-            for (s, (m, &(_, gradient))) in multipoles.iter().zip(strengths).enumerate() {
-                let (w, dw) = ex::m2p(&m[..terms], zc, radius, z, gradient);
+            for (s, (m, set)) in multipoles.iter().zip(strengths).enumerate() {
+                let (w, dw) = ex::m2p(&m[..terms], zc, radius, z, set.gradient());
                 // As in the leaf pass: w = u − iv, dw/dz = ∂u/∂x − i ∂v/∂x (irrotational here).
                 o[6 * s..6 * s + 6].copy_from_slice(&[w.re, -w.im, dw.re, -dw.im, -dw.im, -dw.re]);
             }
@@ -102,7 +103,7 @@ impl FarCloud {
     /// targets and [`FarCloud::far_values`]; `t0` is when the near evaluation started.
     pub(super) fn merge(
         &self,
-        strengths: &[(&[f64], bool)],
+        strengths: &[Strength],
         near: Vec<Evaluation>,
         far_vals: &[f64],
         m: usize,
@@ -113,7 +114,8 @@ impl FarCloud {
             .iter()
             .zip(near)
             .enumerate()
-            .map(|(s, (&(_, gradient), ne))| {
+            .map(|(s, (set, ne))| {
+                let gradient = set.gradient();
                 let mut induced = Induced {
                     u: vec![0.0; m],
                     v: vec![0.0; m],

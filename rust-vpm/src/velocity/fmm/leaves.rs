@@ -5,17 +5,19 @@
 use crate::velocity::direct::{self, Sources, SplitScratch};
 use crate::velocity::fmm::expansions as ex;
 use crate::velocity::fmm::lists::InteractionLists;
+use crate::velocity::fmm::strength::LeafSources;
 use crate::velocity::fmm::tree::{Tree, NONE};
+use crate::velocity::rate::{self, RateScratch, RateSources};
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
 
 /// For every leaf with targets: the direct list (its own and its ancestors') with the
 /// regularized kernel, then L2P and M2P for the far field. Returns interleaved values
-/// ([`direct::components`] per target) in sorted target order.
-pub fn leaf_pass(
+/// ([`direct::components`] per target; a rate set has no gradient) in sorted target order.
+pub(super) fn leaf_pass(
     tree: &Tree,
     lists: &InteractionLists,
-    src: &Sources,
+    src: &LeafSources,
     m: &[C64],
     l: &[C64],
     p: usize,
@@ -27,12 +29,29 @@ pub fn leaf_pass(
         (0..tree.boxes.len()).filter(|&b| tree.boxes[b].is_leaf() && !tree.boxes[b].tgt.is_empty()).collect();
     let per_leaf: Vec<Vec<f64>> = leaves
         .par_iter()
-        .map_init(<(SplitScratch, Sources)>::default, |(scratch, near), &b| {
+        .map_init(Near::default, |near, &b| {
             let bx = &tree.boxes[b];
             let (tx, ty) = (&tree.tx[bx.tgt.clone()], &tree.ty[bx.tgt.clone()]);
             let mut vals = vec![0.0; tx.len() * nc];
-            let far_multipoles = gather_near_sources(tree, lists, src, b, near);
-            direct::p2p_split(near.slice(0..near.len()), tx, ty, gradient, r_cut, scratch, &mut vals);
+            let (runs, far_multipoles) = direct_runs(tree, lists, b);
+            match src {
+                LeafSources::Field(s) => {
+                    near.field.clear();
+                    for r in &runs {
+                        near.field.extend_from(s, r.clone());
+                    }
+                    let f = &near.field;
+                    direct::p2p_split(f.slice(0..f.len()), tx, ty, gradient, r_cut, &mut near.scratch, &mut vals);
+                }
+                LeafSources::Rate(s) => {
+                    near.rate.clear();
+                    for r in &runs {
+                        near.rate.extend_from(s, r.clone());
+                    }
+                    let len = near.rate.len();
+                    rate::p2p_rate_split(&near.rate, 0..len, tx, ty, r_cut, &mut near.rate_scratch, &mut vals);
+                }
+            }
             l2p_and_m2p(tree, m, &l[b * p..(b + 1) * p], &far_multipoles, b, p, gradient, &mut vals);
             vals
         })
@@ -45,11 +64,20 @@ pub fn leaf_pass(
     out
 }
 
-/// Gather into `near` the sources of the direct lists of leaf `b` and its ancestors; returns
-/// their M2P (W-list) boxes. The sources go into one contiguous buffer (merging runs that
-/// are adjacent in Morton order), so the kernel loop runs long and vectorised instead of
-/// once per small box.
-fn gather_near_sources(tree: &Tree, lists: &InteractionLists, src: &Sources, b: usize, near: &mut Sources) -> Vec<u32> {
+/// A leaf's gathered near sources and the kernels' buffers, reused across leaves.
+#[derive(Default)]
+struct Near {
+    field: Sources,
+    scratch: SplitScratch,
+    rate: RateSources,
+    rate_scratch: RateScratch,
+}
+
+/// The source runs of the direct lists of leaf `b` and its ancestors, in Morton order, and
+/// their M2P (W-list) boxes. The leaf pass gathers the runs into one contiguous buffer
+/// (runs adjacent in Morton order merge), so the kernel loop runs long and vectorised
+/// instead of once per small box.
+fn direct_runs(tree: &Tree, lists: &InteractionLists, b: usize) -> (Vec<std::ops::Range<usize>>, Vec<u32>) {
     let mut runs: Vec<std::ops::Range<usize>> = Vec::new();
     let mut far_multipoles: Vec<u32> = Vec::new();
     let mut a = b;
@@ -62,14 +90,7 @@ fn gather_near_sources(tree: &Tree, lists: &InteractionLists, src: &Sources, b: 
         a = tree.boxes[a].parent as usize;
     }
     runs.sort_unstable_by_key(|r| r.start);
-    near.clear();
-    for r in runs {
-        near.x.extend_from_slice(&src.x[r.clone()]);
-        near.y.extend_from_slice(&src.y[r.clone()]);
-        near.k.extend_from_slice(&src.k[r.clone()]);
-        near.a.extend_from_slice(&src.a[r]);
-    }
-    far_multipoles
+    (runs, far_multipoles)
 }
 
 /// Add the far field at leaf `b`'s targets to `vals`: L2P of its local expansion `lb` and

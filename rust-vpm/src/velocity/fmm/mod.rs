@@ -23,14 +23,16 @@ pub mod expansions;
 pub mod far_targets;
 pub mod leaves;
 pub mod lists;
+pub mod strength;
 pub mod tree;
 pub mod upward;
 
 use crate::error::Result;
 use crate::particles::Particles;
-use crate::velocity::direct::{self, Sources};
+use crate::velocity::direct;
 use crate::velocity::fmm::expansions::{self as ex, Binomials};
 use crate::velocity::fmm::far_targets::FarCloud;
+use crate::velocity::fmm::strength::Strength;
 use crate::velocity::fmm::tree::Tree;
 use crate::velocity::kernel;
 use crate::velocity::options::EvalOptions;
@@ -74,13 +76,16 @@ pub fn evaluate(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOption
 /// [`evaluate`] with explicit parameters: for calibration, and for tests that show what
 /// happens when the regularization rule is broken (`r_cut = 0`).
 pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bool, params: &FmmParams) -> Evaluation {
-    evaluate_many(particles, &[(&particles.gamma, gradient)], tx, ty, params).pop().expect("one strength set")
+    evaluate_many(particles, &[Strength::Field { gamma: &particles.gamma, gradient }], tx, ty, params)
+        .pop()
+        .expect("one strength set")
 }
 
-/// The fields of the same particles carrying several strength sets (Γ, or e.g. Γu for the
-/// chain rule of ∂û/∂t), each with or without the gradient, at the same targets: the tree
-/// and its interaction lists, a good part of the cost, are built once. `params` must suit
-/// the most demanding set (the gradient order if any set wants the gradient).
+/// Several strength sets of the same particles (fields of Γ or of other strengths, each
+/// with or without the gradient, and ∂û/∂t by the chain rule, [`Strength`]) at the same
+/// targets: the tree and its interaction lists, a good part of the cost, are built once.
+/// `params` must suit the most demanding set (the gradient order if any set wants the
+/// gradient; the rate set's series, like the gradient's, carry an extra factor k).
 ///
 /// Targets far from the whole particle cloud (distance to its centre ≥
 /// R/[`far_targets::FAR_RATIO`] and ≥ R + r_cut, R the cloud's radius) take one multipole
@@ -89,7 +94,7 @@ pub fn evaluate_with(particles: &Particles, tx: &[f64], ty: &[f64], gradient: bo
 /// tree over every mesh point cost ~0.25 µs a target, the single expansion a few ns.
 pub fn evaluate_many(
     particles: &Particles,
-    strengths: &[(&[f64], bool)],
+    strengths: &[Strength],
     tx: &[f64],
     ty: &[f64],
     params: &FmmParams,
@@ -107,7 +112,7 @@ pub fn evaluate_many(
 /// [`evaluate_many`] through the tree for every target.
 fn evaluate_many_tree(
     particles: &Particles,
-    strengths: &[(&[f64], bool)],
+    strengths: &[Strength],
     tx: &[f64],
     ty: &[f64],
     params: &FmmParams,
@@ -126,17 +131,13 @@ fn evaluate_many_tree(
 
     strengths
         .iter()
-        .map(|&(strength, gradient)| {
+        .map(|set| {
             let t1 = Instant::now();
-            let gamma: Vec<f64> = tree.src_order.par_iter().map(|&i| strength[i as usize]).collect();
-            let src = Sources {
-                x: tree.sx.clone(),
-                y: tree.sy.clone(),
-                k: gamma.par_iter().map(|g| g * kernel::INV_2PI).collect(),
-                a: a.clone(),
-            };
-            let multipoles = upward::upward_pass(&tree, &gamma, p, &binom);
-            let locals = downward::downward_pass(&tree, &lists, &gamma, &multipoles, p, &binom);
+            let gradient = set.gradient();
+            let sorted_set = set.sorted(&tree.src_order);
+            let src = sorted_set.leaf_sources(&tree.sx, &tree.sy, &a);
+            let multipoles = upward::upward_pass(&tree, &sorted_set, p, &binom);
+            let locals = downward::downward_pass(&tree, &lists, &sorted_set, &multipoles, p, &binom);
             let sorted = leaves::leaf_pass(&tree, &lists, &src, &multipoles, &locals, p, gradient, params.r_cut);
 
             // Back to the caller's target order.

@@ -2,13 +2,14 @@
 //! of every box's children into its own.
 
 use crate::velocity::fmm::expansions::{self as ex, Binomials};
+use crate::velocity::fmm::strength::Sorted;
 use crate::velocity::fmm::tree::Tree;
 use num_complex::Complex64 as C64;
 use rayon::prelude::*;
 
-/// The multipole of every box (order `p`, box after box) for source strengths `gamma` in
+/// The multipole of every box (order `p`, box after box) for the strength set `set` in
 /// the tree's source order; level by level from the finest so children are done first.
-pub fn upward_pass(tree: &Tree, gamma: &[f64], p: usize, binom: &Binomials) -> Vec<C64> {
+pub(super) fn upward_pass(tree: &Tree, set: &Sorted, p: usize, binom: &Binomials) -> Vec<C64> {
     let nb = tree.boxes.len();
     let mut m = vec![C64::new(0.0, 0.0); nb * p];
     for level in tree.levels.iter().rev() {
@@ -21,8 +22,7 @@ pub fn upward_pass(tree: &Tree, gamma: &[f64], p: usize, binom: &Binomials) -> V
                 return;
             }
             if bx.is_leaf() {
-                let r = bx.src.clone();
-                ex::p2m(&tree.sx[r.clone()], &tree.sy[r.clone()], &gamma[r], bx.cx, bx.cy, bx.half, mb);
+                set.p2m(bx.src.clone(), &tree.sx, &tree.sy, bx.cx, bx.cy, bx.half, mb);
             } else {
                 for c in bx.children() {
                     let mc = &children[(c - level.end) * p..(c - level.end + 1) * p];
