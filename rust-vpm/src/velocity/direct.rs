@@ -273,6 +273,21 @@ pub fn direct_sum(src: &Sources, tx: &[f64], ty: &[f64], gradient: bool) -> Vec<
     out
 }
 
+/// [`direct_sum`] with the point-vortex kernel for the pairs at least `r_cut` apart
+/// ([`p2p_split`]): the same to the tolerance that set r_cut, at a third of the cost where
+/// most pairs are beyond the Gaussian's reach (a vortex's particles on themselves).
+pub fn direct_sum_split(src: &Sources, tx: &[f64], ty: &[f64], gradient: bool, r_cut: f64) -> Vec<f64> {
+    let nc = components(gradient);
+    let mut out = vec![0.0; tx.len() * nc];
+    const CHUNK: usize = 64;
+    out.par_chunks_mut(CHUNK * nc).enumerate().for_each_init(SplitScratch::default, |scratch, (c, o)| {
+        let s = c * CHUNK;
+        let e = (s + CHUNK).min(tx.len());
+        p2p_split(src.slice(0..src.len()), &tx[s..e], &ty[s..e], gradient, r_cut, scratch, o);
+    });
+    out
+}
+
 /// Gaussian vorticity ω̂ (Eq. 4) and ∇²û at the targets by direct summation, for checking
 /// the fast evaluators. Returns (ω̂, ∇²û_x, ∇²û_y) per target.
 pub fn direct_vorticity_laplacian(src: &Sources, tx: &[f64], ty: &[f64]) -> Vec<[f64; 3]> {

@@ -52,7 +52,14 @@ pub fn induce(particles: &Particles, tx: &[f64], ty: &[f64], opts: &EvalOptions)
     if use_direct || particles.is_empty() || tx.is_empty() {
         let t0 = Instant::now();
         let src = Sources::from_particles(particles);
-        let vals = direct::direct_sum(&src, tx, ty, opts.gradient);
+        // Exact when asked for; to the tolerance (the point kernel beyond the Gaussian's
+        // reach, as the FMM) when the cost model chose it
+        let vals = if opts.method == Method::Direct {
+            direct::direct_sum(&src, tx, ty, opts.gradient)
+        } else {
+            let r_cut = kernel::gaussian_cutoff_radius(particles.sigma_max(), opts.tol, opts.gradient);
+            direct::direct_sum_split(&src, tx, ty, opts.gradient, r_cut)
+        };
         let induced = Induced::from_interleaved(&vals, opts.gradient);
         return Ok(Evaluation {
             induced,
