@@ -177,6 +177,11 @@ impl CoupledStep {
         Ok(CoupledStep { coupler, centres, segments, cells, grid, dt, time: 0.0, tol })
     }
 
+    /// The particles and their motion.
+    pub fn coupler(&self) -> &Coupler {
+        &self.coupler
+    }
+
     /// Particles now.
     pub fn particles(&self) -> usize {
         self.coupler.particles().len()

@@ -290,7 +290,12 @@ pub fn l2p(l: &[C64], zl: C64, rho: f64, z: C64, gradient: bool) -> (C64, C64) {
 /// With η = ρ/(z − z_c): w = (1/ρ) Σ_k M_k η^(k+1), dw/dz = −(1/ρ²) Σ_k (k+1) M_k η^(k+2).
 #[inline]
 pub fn m2p(m: &[C64], zc: C64, rho: f64, z: C64, gradient: bool) -> (C64, C64) {
-    let eta = rho / (z - zc);
+    m2p_at(m, rho / (z - zc), rho, gradient)
+}
+
+/// [`m2p`] with η = ρ/(z − z_c) given, for several expansions about one centre at one z.
+#[inline]
+pub fn m2p_at(m: &[C64], eta: C64, rho: f64, gradient: bool) -> (C64, C64) {
     let p = m.len();
     let mut s = m[p - 1];
     for k in (0..p - 1).rev() {

@@ -37,10 +37,12 @@ impl FarCloud {
         }
         let [x0, y0, x1, y1] = particles.bounding_box();
         let zc = C64::new(0.5 * (x0 + x1), 0.5 * (y0 + y1));
-        let radius = (0..n).map(|i| (C64::new(particles.x[i], particles.y[i]) - zc).norm()).fold(0.0, f64::max);
+        let radius =
+            (0..n).map(|i| (C64::new(particles.x[i], particles.y[i]) - zc).norm_sqr()).fold(0.0, f64::max).sqrt();
         let separation = (radius / FAR_RATIO).max(radius + r_cut);
+        let s2 = separation * separation;
         let far: Vec<bool> =
-            (0..tx.len()).into_par_iter().map(|k| (C64::new(tx[k], ty[k]) - zc).norm() >= separation).collect();
+            tx.par_iter().zip(ty).with_min_len(1024).map(|(&x, &y)| (C64::new(x, y) - zc).norm_sqr() >= s2).collect();
         let n_far = far.iter().filter(|&&f| f).count();
         if n_far == 0 || radius == 0.0 {
             return None;
@@ -73,8 +75,9 @@ impl FarCloud {
         // gradient's extra factor k).
         let tol_of_order = ex::CONVERGENCE_RATIO.powi(order as i32 - 2);
         let p = (tol_of_order.ln() / FAR_RATIO.ln()).ceil() as usize + 2;
-        let ratio_for_terms: Vec<f64> =
-            (0..=p).map(|k| if k < 3 { 0.0 } else { tol_of_order.powf(1.0 / (k - 2) as f64) }).collect();
+        // (squared, to compare with |z − z_c|² without a square root)
+        let ratio2_for_terms: Vec<f64> =
+            (0..=p).map(|k| if k < 3 { 0.0 } else { tol_of_order.powf(2.0 / (k - 2) as f64) }).collect();
         let multipoles: Vec<Vec<C64>> = strengths
             .iter()
             .map(|set| {
@@ -86,12 +89,15 @@ impl FarCloud {
         // All strength sets at once per far target: one division and one term count for all.
         let width = 6 * strengths.len();
         let mut far_vals = vec![0.0; self.far.len() * width];
-        far_vals.par_chunks_mut(width).zip(self.far.par_iter()).for_each(|(o, &k)| {
-            let z = C64::new(tx[k], ty[k]);
-            let ratio = radius / (z - zc).norm();
-            let terms = (3..=p).find(|&t| ratio <= ratio_for_terms[t]).unwrap_or(p);
+        far_vals.par_chunks_mut(width).zip(self.far.par_iter()).with_min_len(256).for_each(|(o, &k)| {
+            let d = C64::new(tx[k], ty[k]) - zc;
+            let d2 = d.norm_sqr();
+            let ratio2 = radius * radius / d2;
+            let terms = (3..=p).find(|&t| ratio2 <= ratio2_for_terms[t]).unwrap_or(p);
+            // η = ρ/(z − z_c), one division for every set
+            let eta = d.conj() * (radius / d2);
             for (s, (m, set)) in multipoles.iter().zip(strengths).enumerate() {
-                let (w, dw) = ex::m2p(&m[..terms], zc, radius, z, set.gradient());
+                let (w, dw) = ex::m2p_at(&m[..terms], eta, radius, set.gradient());
                 // As in the leaf pass: w = u − iv, dw/dz = ∂u/∂x − i ∂v/∂x (irrotational here).
                 o[6 * s..6 * s + 6].copy_from_slice(&[w.re, -w.im, dw.re, -dw.im, -dw.im, -dw.re]);
             }
