@@ -21,7 +21,6 @@ use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::CellList;
 use crate::particles::Particles;
 use crate::velocity::kernel;
-use rayon::prelude::*;
 use serde::Deserialize;
 
 /// Kernel values below this fraction of η_ε(0) are dropped: the neighbour cutoff radius is
@@ -90,37 +89,27 @@ impl Diffusion {
 
     /// dΓ_i/dt (m²/s²) of every particle by PSE, written to `dgamma`.
     ///
-    /// Each particle sums its neighbours in the cell list's fixed order, so the result is
-    /// identical for any number of threads.
+    /// Each particle sums its neighbours in the cell list's fixed order (vectorised across
+    /// particles, `CellList::sum_near`), so the result is identical for any number of
+    /// threads.
     pub fn rate(&self, p: &Particles, dgamma: &mut [f64]) -> Result<()> {
         if dgamma.len() != p.len() {
             return Err(VpmError::LengthMismatch { what: "dgamma", got: dgamma.len(), expected: p.len() });
         }
         p.validate()?;
         let r_cut = self.cutoff_radius();
-        let r2_cut = r_cut * r_cut;
         let cells = CellList::new(&p.x, &p.y, r_cut);
         let gamma = cells.sorted(&p.gamma);
         let inv_eps2 = 1.0 / (self.epsilon * self.epsilon);
         // (ν/ε²) · V · 4/(π ε²): the common factor of every exchange term.
         let scale = self.nu * inv_eps2 * self.volume * 4.0 * std::f64::consts::FRAC_1_PI * inv_eps2;
-        // In the cell list's order, each particle's neighbours are the runs around it.
-        let mut sorted_rate = vec![0.0; p.len()];
-        sorted_rate.par_iter_mut().enumerate().with_min_len(64).for_each(|(i, out)| {
-            let (xi, yi, gi) = (cells.x[i], cells.y[i], gamma[i]);
-            let mut acc = 0.0;
-            for run in cells.runs(xi, yi) {
-                for j in run {
-                    let (dx, dy) = (xi - cells.x[j], yi - cells.y[j]);
-                    let r2 = dx * dx + dy * dy;
-                    let term = (gamma[j] - gi) * kernel::exp_neg(-r2 * inv_eps2);
-                    acc += if r2 < r2_cut { term } else { 0.0 };
-                }
-            }
-            *out = scale * acc;
+        // Σ_j (Γ_j − Γ_i) η_j = Σ_j Γ_j η_j − Γ_i Σ_j η_j, η_j = exp(−r²/ε²)
+        let sums = cells.sum_near(&p.x, &p.y, r_cut * r_cut, |dx, dy, j| {
+            let eta = kernel::exp_neg(-(dx * dx + dy * dy) * inv_eps2);
+            [gamma[j] * eta, eta]
         });
-        for (k, &i) in cells.index.iter().enumerate() {
-            dgamma[i as usize] = sorted_rate[k];
+        for ((out, [ge, e]), gi) in dgamma.iter_mut().zip(sums).zip(&p.gamma) {
+            *out = scale * (ge - gi * e);
         }
         Ok(())
     }

@@ -12,6 +12,8 @@
 //! Each query visits its runs in a fixed order (bin rows upwards, points in bin order), so
 //! sums over them are bit-identical whatever the thread count.
 
+use crate::velocity::direct::LANES;
+use rayon::prelude::*;
 use std::ops::Range;
 
 /// Particles binned for queries of one radius.
@@ -106,8 +108,7 @@ impl CellList {
     /// the distance). Queries outside the grid by more than a bin get empty runs.
     pub(crate) fn runs(&self, qx: f64, qy: f64) -> [Range<usize>; 3] {
         let mut out = [0..0, 0..0, 0..0];
-        let (fx, fy) = ((qx - self.x0) * self.inv_width, (qy - self.y0) * self.inv_width);
-        if fx < -1.0 || fy < -1.0 || fx >= (self.nbx + 1) as f64 || fy >= (self.nby + 1) as f64 {
+        if self.bin_near(qx, qy).is_none() {
             return out;
         }
         let (i, j) = self.bin_xy(qx, qy);
@@ -117,6 +118,95 @@ impl CellList {
             out[k] = self.start[row + i0] as usize..self.start[row + i1 + 1] as usize;
         }
         out
+    }
+}
+
+impl CellList {
+    /// Σ_j `term`(x − x_j, y − y_j, j) over the points j strictly within √`r2_cut` of each
+    /// target (x, y) (j in the sorted order; `r2_cut` at most the radius the list was built
+    /// for, squared). The targets are grouped by bin into blocks of [`LANES`] that share
+    /// their bins' candidate runs, and each candidate is applied to the whole block with a
+    /// distance mask: the loop vectorises across targets, with no reordering of any sum, so
+    /// results are bit-identical whatever the thread count. Targets more than a bin outside
+    /// the grid get zeros without a look.
+    pub(crate) fn sum_near<const C: usize>(
+        &self,
+        tx: &[f64],
+        ty: &[f64],
+        r2_cut: f64,
+        term: impl Fn(f64, f64, usize) -> [f64; C] + Sync,
+    ) -> Vec<[f64; C]> {
+        let nb = self.nbx * self.nby;
+        // Targets by bin (counting sort), those beyond the grid left out.
+        let bins: Vec<Option<usize>> = tx.iter().zip(ty).map(|(&x, &y)| self.bin_near(x, y)).collect();
+        let mut start = vec![0u32; nb + 1];
+        for b in bins.iter().flatten() {
+            start[b + 1] += 1;
+        }
+        for b in 0..nb {
+            start[b + 1] += start[b];
+        }
+        let mut next = start[..nb].to_vec();
+        let mut order = vec![0u32; start[nb] as usize];
+        for (i, b) in bins.iter().enumerate() {
+            if let Some(b) = *b {
+                order[next[b] as usize] = i as u32;
+                next[b] += 1;
+            }
+        }
+        let per_bin: Vec<Vec<[f64; C]>> = (0..nb)
+            .into_par_iter()
+            .with_min_len(16)
+            .map(|b| {
+                let targets = &order[start[b] as usize..start[b + 1] as usize];
+                if targets.is_empty() {
+                    return Vec::new();
+                }
+                let (cx, cy) = (tx[targets[0] as usize], ty[targets[0] as usize]);
+                let runs = self.runs(cx, cy);
+                let mut out = Vec::with_capacity(targets.len());
+                for block in targets.chunks(LANES) {
+                    let mut bx = [tx[block[block.len() - 1] as usize]; LANES];
+                    let mut by = [ty[block[block.len() - 1] as usize]; LANES];
+                    for (l, &i) in block.iter().enumerate() {
+                        (bx[l], by[l]) = (tx[i as usize], ty[i as usize]);
+                    }
+                    let mut acc = [[0.0; LANES]; C];
+                    for run in runs.iter() {
+                        for j in run.clone() {
+                            let (xj, yj) = (self.x[j], self.y[j]);
+                            for l in 0..LANES {
+                                let (dx, dy) = (bx[l] - xj, by[l] - yj);
+                                let t = term(dx, dy, j);
+                                let inside = dx * dx + dy * dy < r2_cut;
+                                for c in 0..C {
+                                    acc[c][l] += if inside { t[c] } else { 0.0 };
+                                }
+                            }
+                        }
+                    }
+                    out.extend((0..block.len()).map(|l| std::array::from_fn(|c| acc[c][l])));
+                }
+                out
+            })
+            .collect();
+        let mut result = vec![[0.0; C]; tx.len()];
+        for (b, values) in per_bin.into_iter().enumerate() {
+            for (k, v) in values.into_iter().enumerate() {
+                result[order[start[b] as usize + k] as usize] = v;
+            }
+        }
+        result
+    }
+
+    /// The bin of (qx, qy), or None more than a bin outside the grid (no point within the
+    /// radius there). Every target of one bin has the same candidate runs.
+    fn bin_near(&self, qx: f64, qy: f64) -> Option<usize> {
+        let (fx, fy) = ((qx - self.x0) * self.inv_width, (qy - self.y0) * self.inv_width);
+        if fx < -1.0 || fy < -1.0 || fx >= (self.nbx + 1) as f64 || fy >= (self.nby + 1) as f64 {
+            return None;
+        }
+        Some(self.bin_of(qx, qy))
     }
 }
 

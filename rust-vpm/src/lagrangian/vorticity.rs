@@ -6,10 +6,10 @@
 //! [`kernel::gaussian_cutoff_radius`] contributes less than `tol` relative to its peak, and
 //! a cell list of the particles ([`CellList`]) finds the few that matter. No FMM is needed.
 //!
-//! Each target sums its candidates in the cell list's fixed order, with a distance mask
-//! that keeps the loops branch-free and vectorised, so the result does not depend on the
-//! thread count. Targets farther than the cutoff from the particles' bounding box, most of a
-//! mesh, cost one comparison.
+//! Each target sums its candidates in the cell list's fixed order, with a distance mask,
+//! vectorised across the targets of a bin (`CellList::sum_near`), so the result does not
+//! depend on the thread count. Targets beyond the particles' grid, most of a mesh, cost a
+//! comparison.
 
 use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::CellList;
@@ -18,7 +18,6 @@ use crate::velocity::direct::Sources;
 use crate::velocity::evaluate::validate_targets;
 use crate::velocity::kernel;
 use crate::velocity::options::EvalOptions;
-use rayon::prelude::*;
 
 fn check_inputs(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<()> {
     EvalOptions { tol, ..EvalOptions::default() }.validate()?;
@@ -33,13 +32,9 @@ fn check_inputs(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<()> {
 pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<Vec<f64>> {
     check_inputs(p, tx, ty, tol)?;
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, false);
-    let near = Near::new(p, r_cut);
-    Ok(tx
-        .par_iter()
-        .zip(ty)
-        .with_min_len(256)
-        .map(|(&qx, &qy)| near.sum(qx, qy, |dx, dy, k, a| [kernel::vorticity(dx, dy, k, a)])[0])
-        .collect())
+    let (cells, src) = near(p, r_cut);
+    let sums = cells.sum_near(tx, ty, r_cut * r_cut, |dx, dy, j| [kernel::vorticity(dx, dy, src.k[j], src.a[j])]);
+    Ok(sums.into_iter().map(|[w]| w).collect())
 }
 
 /// Laplacian of the particle velocity ∇²û = (−∂ω̂/∂y, ∂ω̂/∂x) (1/(m·s)) at the targets;
@@ -51,62 +46,20 @@ pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<V
 pub fn laplacian_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<(Vec<f64>, Vec<f64>)> {
     check_inputs(p, tx, ty, tol)?;
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, true);
-    let near = Near::new(p, r_cut);
-    let pairs: Vec<[f64; 2]> = tx
-        .par_iter()
-        .zip(ty)
-        .with_min_len(256)
-        .map(|(&qx, &qy)| {
-            near.sum(qx, qy, |dx, dy, k, a| {
-                let (lx, ly) = kernel::laplacian(dx, dy, k, a);
-                [lx, ly]
-            })
-        })
-        .collect();
-    Ok(pairs.into_iter().map(|[a, b]| (a, b)).unzip())
+    let (cells, src) = near(p, r_cut);
+    let sums = cells.sum_near(tx, ty, r_cut * r_cut, |dx, dy, j| {
+        let (lx, ly) = kernel::laplacian(dx, dy, src.k[j], src.a[j]);
+        [lx, ly]
+    });
+    Ok(sums.into_iter().map(|[a, b]| (a, b)).unzip())
 }
 
 /// The particles as a cell list for one cutoff, with their kernel factors in its order.
-struct Near {
-    cells: CellList,
-    src: Sources,
-    r2_cut: f64,
-    /// The particles' bounding box grown by the cutoff: targets outside it get zero.
-    reach: [f64; 4],
-}
-
-impl Near {
-    fn new(p: &Particles, r_cut: f64) -> Self {
-        let cells = CellList::new(&p.x, &p.y, r_cut);
-        let s = Sources::from_particles(p);
-        let src = Sources { x: cells.x.clone(), y: cells.y.clone(), k: cells.sorted(&s.k), a: cells.sorted(&s.a) };
-        let [x0, y0, x1, y1] = if p.is_empty() { [0.0; 4] } else { p.bounding_box() };
-        let reach =
-            if p.is_empty() { [1.0, 1.0, -1.0, -1.0] } else { [x0 - r_cut, y0 - r_cut, x1 + r_cut, y1 + r_cut] };
-        Near { cells, src, r2_cut: r_cut * r_cut, reach }
-    }
-
-    /// Σ over the particles strictly within the cutoff of (qx, qy) of `term(dx, dy, k, a)`.
-    #[inline(always)]
-    fn sum<const C: usize>(&self, qx: f64, qy: f64, term: impl Fn(f64, f64, f64, f64) -> [f64; C]) -> [f64; C] {
-        let mut acc = [0.0; C];
-        let [x0, y0, x1, y1] = self.reach;
-        if qx < x0 || qx > x1 || qy < y0 || qy > y1 {
-            return acc;
-        }
-        let s = &self.src;
-        for run in self.cells.runs(qx, qy) {
-            for j in run {
-                let (dx, dy) = (qx - s.x[j], qy - s.y[j]);
-                let t = term(dx, dy, s.k[j], s.a[j]);
-                let inside = dx * dx + dy * dy < self.r2_cut;
-                for c in 0..C {
-                    acc[c] += if inside { t[c] } else { 0.0 };
-                }
-            }
-        }
-        acc
-    }
+fn near(p: &Particles, r_cut: f64) -> (CellList, Sources) {
+    let cells = CellList::new(&p.x, &p.y, r_cut);
+    let s = Sources::from_particles(p);
+    let src = Sources { x: cells.x.clone(), y: cells.y.clone(), k: cells.sorted(&s.k), a: cells.sorted(&s.a) };
+    (cells, src)
 }
 
 /// Relative L2 difference ‖a − b‖₂ / ‖b‖₂ (0 when both are zero, ∞ when only `b` is).
