@@ -3,7 +3,7 @@ stock curve (one sentence per coupled variant), the plot, the table, the picture
 
 import os
 
-from . import curve
+from . import curve, provenance
 
 BETTER = {"lower": "lower is better", "higher": "higher is better", "one": "1 is exact"}
 
@@ -24,12 +24,20 @@ def verdicts(scene):
     key, lab = scene.primary, scene.primary_label
     stock = [(v["wall_s"], v[key]) for v in scene.stock()]
     by_point = {(v["wall_s"], v[key]): v["name"] for v in scene.stock()}
+    on_curve = [v["name"] for v in scene.stock() if v["wall_s"] is not None and v[key] is not None]
     out = []
     for v in scene.coupled():
         c = curve.compare(stock, v["wall_s"], v[key])
         w, e = v["wall_s"], v[key]
         pt = f"**{v['name']}** ({lab} {_f(e)} in {_wall(w)})"
-        if w is None or e is None:
+        # figures of different runs are never put in one ratio (runs.csv, post/provenance.py)
+        mixed = (bool(scene.provenance) and w is not None and e is not None and on_curve
+                 and not provenance.same_run(scene.provenance, [v["name"]] + on_curve))
+        if mixed:
+            c = dict(c, verdict="undetermined", curve_error=None, how="different runs")
+            s = (f"{pt}: it and the stock runs of the curve come from different runs "
+                 f"(`cases/{scene.name}/runs.csv`), so it is not placed against their curve.")
+        elif w is None or e is None:
             what = ("no wall time" if w is None else f"{_wall(w)}") + (f", no {lab}" if e is None else "")
             s = f"**{v['name']}** ({what}): it cannot be placed against the stock curve."
         elif c["how"] == "none":
@@ -86,10 +94,33 @@ def table(scene):
     return "\n".join(lines)
 
 
+RUNS_LINE = "*Runs: "
+
+
+def provenance_line(name, rows):
+    """The section's line naming the run(s) its figures come from and their date, from the
+    scene's runs.csv rows ('' when it has none)."""
+    if not rows:
+        return ""
+    return f"{RUNS_LINE}{provenance.describe(rows)} (`cases/{name}/runs.csv`).*"
+
+
+def with_provenance(section_md, line):
+    """A section's markdown with its runs line: kept if it has one, else `line` inserted
+    under its heading (for a scene part written before sections carried it)."""
+    if not line or ("\n" + RUNS_LINE) in section_md:
+        return section_md
+    head, sep, rest = section_md.partition("\n\n")
+    return head + "\n\n" + line + "\n\n" + rest if sep else section_md + "\n" + line + "\n"
+
+
 def section(scene, rel, plot_png=None, pictures_png=None, pictures_info=None, picture_note=None,
             verdict_list=None, animation=None):
     """The markdown of a scene's section; rel(path) gives paths relative to REPORT.md."""
     L = [f"## {scene.title} (`cases/{scene.name}`)", ""]
+    line = provenance_line(scene.name, scene.provenance)
+    if line:
+        L += [line, ""]
     if scene.description:
         L += [scene.description.strip(), ""]
     for n in scene.notes:

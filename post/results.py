@@ -13,7 +13,12 @@ import subprocess
 import sys
 import tempfile
 
+from . import provenance
 from .scenes import NoResults
+
+# {case folder (absolute): runs.csv rows of the last rerun of its ./analyse}: the report
+# takes the provenance of what it shows from there when analysed() had to rerun
+RERUN_PROVENANCE = {}
 
 
 def read_csv(path):
@@ -54,6 +59,7 @@ def analysed(case_dir, runs, tables=("results.csv",), analyse_args=(), notes=Non
         if p.returncode != 0:
             raise RuntimeError("./analyse over runs/ failed:\n" + p.stdout[-2000:])
         fresh = [read_csv(os.path.join(tmp, t)) for t in tables]
+        RERUN_PROVENANCE[os.path.abspath(case_dir)] = provenance.read(tmp)
     if notes is not None:
         why = []
         if missing:

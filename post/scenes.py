@@ -33,6 +33,10 @@ A scene is a folder cases/<scene>/. It takes part in the report by providing eit
    be empty). An optional first line ``# title: ...`` gives the title.
 
 Anything else under cases/ is listed in the report as a scene without results yet.
+
+The run each result came from is the scene folder's runs.csv (post/provenance.py, written
+by its ./analyse), or, when post/results.py had to rerun ./analyse over runs/, that
+rerun's: ``Scene.provenance`` holds its rows.
 """
 
 import csv
@@ -63,6 +67,7 @@ class Scene:
         self.status = "ok"          # ok | no-results | no-provider | error
         self.message = ""
         self.source = None          # the file the scene's results came from
+        self.provenance = []        # runs.csv's rows: the Allrun and date of each variant
 
     def measure(self, key):
         for m in self.measures:
@@ -214,9 +219,12 @@ def _from_csv(scene, path):
 
 
 def load_scene(name, folder):
+    from . import provenance, results
     scene = Scene(name, folder)
     mod = os.path.join(folder, "report.py")
     tab = os.path.join(folder, "report.csv")
+    key = os.path.abspath(folder)
+    results.RERUN_PROVENANCE.pop(key, None)
     try:
         if os.path.isfile(mod):
             _from_module(scene, mod)
@@ -225,6 +233,7 @@ def load_scene(name, folder):
         else:
             scene.status = "no-provider"
             scene.message = "it provides neither report.py nor report.csv yet"
+        scene.provenance = results.RERUN_PROVENANCE.pop(key, None) or provenance.read(folder)
     except Exception as e:  # reported in REPORT.md and by the exit status
         import traceback
         scene.status = "error"

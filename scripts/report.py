@@ -16,6 +16,10 @@ lies below the stock curve. Scenes without results are listed as such.
 --scene NAME   redo only that scene's part (repeatable); the other scenes' parts are
                taken from their last run (report/<scene>/section.md) if they had results
                then and their report.py/report.csv has not changed since, else redone
+
+Each scene's part names the runs its figures come from, with their dates (the scene's
+runs.csv, post/provenance.py); a coupled point from another run than the stock curve's is
+not placed against it.
 --cases DIR    where the scenes are (default: <repo>/cases)
 --out DIR      where REPORT.md and report/ go (default: the repository root)
 --no-pictures  skip the pictures and the animation (table and plot only)
@@ -90,8 +94,13 @@ def main():
             newer = any(os.path.isfile(x) and os.path.getmtime(x) > os.path.getmtime(cached_js)
                         for x in provs)
             if cached.get("status") == "ok" and not newer:
+                # a part written before sections named their runs gets the line now, from
+                # the scene's runs.csv (post/provenance.py)
+                from post import provenance
                 with open(cached_md) as f:
-                    summaries.append(dict(cached, section=f.read()))
+                    md = markdown.with_provenance(f.read(), markdown.provenance_line(
+                        name, provenance.read(folder)))
+                summaries.append(dict(cached, section=md))
                 continue
         t1 = time.time()
         sc = scenes.load_scene(name, folder)

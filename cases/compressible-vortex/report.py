@@ -58,8 +58,10 @@ def variants():
         kind = "stock" if name.startswith("stock") else "coupled"
         run = os.path.join(RUNS, name)
         label = "h = " + name.split("-h", 1)[-1]
-        if kind == "coupled" and os.path.isdir(run):
-            sp = particles.lattice_spacing(run)
+        if kind == "coupled":
+            # the run's particles, or, without the run on disk (the committed results
+            # alone), the case's own constant/vpmProperties.toml, which Allrun copies
+            sp = particles.lattice_spacing(run if os.path.isdir(run) else HERE)
             if sp:
                 label += ", particles %g" % sp
         out.append(dict(name=name, kind=kind, cells=int(r["cells"]),

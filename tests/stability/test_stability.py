@@ -33,6 +33,8 @@ sys.path.insert(0, os.path.dirname(HERE))
 import ofcase  # noqa: E402
 
 REPO = ofcase.REPO
+sys.path.insert(0, REPO)
+from post import provenance  # noqa: E402
 CASE = os.path.join(REPO, "cases", "convected-vortex")
 
 VORTEX = """[particles]
@@ -120,8 +122,8 @@ class Stability(unittest.TestCase):
         out = os.path.join(REPO, "report", "stability")
         os.makedirs(out, exist_ok=True)
         lines = ["## Stability on stiff and extreme cases", "",
-                 "Written by `tests/stability/test_stability.py` (run by `scripts/run-tests.sh`), "
-                 "on the convected-vortex mesh (h = 0.1) with vpmPisoFoam. Stable: the health "
+                 "Written by `tests/stability/test_stability.py` (run by `scripts/run-tests.sh`; "
+                 f"this table: its run of {provenance.test_stamp(REPO)}), on the convected-vortex mesh (h = 0.1) with vpmPisoFoam. Stable: the health "
                  "check (U, Utilde, p finite and within 100x their start scale) passed every "
                  "step; invariants of the last step. Stopped: the named cause.", "",
                  "| case | outcome | steps | circulation (m²/s) | kinetic energy | particles | "

@@ -21,6 +21,8 @@ sys.path.insert(0, os.path.dirname(HERE))
 import ofcase  # noqa: E402
 
 REPO = ofcase.REPO
+sys.path.insert(0, REPO)
+from post import provenance  # noqa: E402
 CASE = os.path.join(REPO, "cases", "bvi-naca0012")
 
 
@@ -65,7 +67,8 @@ class HeadOnBvi(unittest.TestCase):
             os.makedirs(out, exist_ok=True)
             with open(os.path.join(out, "bvi-section.md"), "w") as f:
                 f.write("Head-on BVI (miss distance 0, M 0.8, the BVI test mesh, "
-                        "`tests/stability/test_stability_bvi.py`): " + outcome.replace("|", "/") + "\n")
+                        "`tests/stability/test_stability_bvi.py`, its run of "
+                        f"{provenance.test_stamp(REPO)}): " + outcome.replace("|", "/") + "\n")
             self.assertLess(i, 0, "the head-on run with the particles' dip stopped: " + outcome)
 
 
