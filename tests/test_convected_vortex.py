@@ -66,8 +66,10 @@ class Restart(unittest.TestCase):
         """Run 0 -> 1 straight, writing at 0.5; then restart a copy from 0.5 -> 1: it reads
         the particles (0.5/uniform/vpmParticles.csv), the remeshing clock and counters
         (vpmState.toml), Utilde and phiTilde with their old times (Utilde_0, phiTilde_0),
-        and must give the same fields and particles at t = 1 to round-off (written with 17
-        digits; measured: bit for bit). Remeshing happens on both sides of t = 0.5."""
+        and must give the same fields and particles at t = 1 to round-off: written with 17
+        digits, within 1e-12 of each field's largest value and 1e-12 in the particles'
+        columns (what the test prints is the measured difference). Remeshing happens on
+        both sides of t = 0.5."""
         with ofcase.workdir("convected-vortex-restart") as tmp:
             case = ofcase.copy_case(CASE, os.path.join(tmp, "convected-vortex"))
             ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.0333333333333333",
