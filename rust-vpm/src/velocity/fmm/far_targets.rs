@@ -16,6 +16,67 @@ use std::time::Instant;
 /// then (0.45/0.6)² = 0.56 times the area.
 pub const FAR_RATIO: f64 = 0.6;
 
+/// Far targets evaluated together, one per lane.
+const FAR_LANES: usize = 8;
+
+/// η = ρ/(z − z_c) and (R/|z − z_c|)² of a block of far targets, real and imaginary parts
+/// in lanes so that the series below vectorise across targets.
+#[derive(Default)]
+struct Lanes {
+    re: [f64; FAR_LANES],
+    im: [f64; FAR_LANES],
+    ratio2: [f64; FAR_LANES],
+}
+
+impl Lanes {
+    fn set(&mut self, l: usize, d: C64, rho: f64) {
+        let d2 = d.norm_sqr();
+        (self.re[l], self.im[l]) = (rho * d.re / d2, -rho * d.im / d2);
+        self.ratio2[l] = rho * rho / d2;
+    }
+
+    /// [`ex::m2p_at`] in every lane: [w (re, im), dw/dz (re, im)].
+    #[inline(always)]
+    fn m2p(&self, m: &[C64], rho: f64, gradient: bool) -> [[[f64; FAR_LANES]; 2]; 2] {
+        let p = m.len();
+        let (er, ei) = (&self.re, &self.im);
+        let mut sr = [m[p - 1].re; FAR_LANES];
+        let mut si = [m[p - 1].im; FAR_LANES];
+        for k in (0..p - 1).rev() {
+            for l in 0..FAR_LANES {
+                let r = sr[l] * er[l] - si[l] * ei[l] + m[k].re;
+                si[l] = sr[l] * ei[l] + si[l] * er[l] + m[k].im;
+                sr[l] = r;
+            }
+        }
+        let mut w = [[0.0; FAR_LANES]; 2];
+        for l in 0..FAR_LANES {
+            w[0][l] = (sr[l] * er[l] - si[l] * ei[l]) / rho;
+            w[1][l] = (sr[l] * ei[l] + si[l] * er[l]) / rho;
+        }
+        let mut dw = [[0.0; FAR_LANES]; 2];
+        if gradient {
+            let top = m[p - 1] * (p as f64);
+            let (mut gr, mut gi) = ([top.re; FAR_LANES], [top.im; FAR_LANES]);
+            for k in (0..p - 1).rev() {
+                let c = m[k] * ((k + 1) as f64);
+                for l in 0..FAR_LANES {
+                    let r = gr[l] * er[l] - gi[l] * ei[l] + c.re;
+                    gi[l] = gr[l] * ei[l] + gi[l] * er[l] + c.im;
+                    gr[l] = r;
+                }
+            }
+            // dw = −g η² / ρ²
+            for l in 0..FAR_LANES {
+                let (e2r, e2i) = (er[l] * er[l] - ei[l] * ei[l], 2.0 * er[l] * ei[l]);
+                dw[0][l] = -(gr[l] * e2r - gi[l] * e2i) / (rho * rho);
+                dw[1][l] = -(gr[l] * e2i + gi[l] * e2r) / (rho * rho);
+            }
+        }
+        [w, dw]
+    }
+}
+
 /// The particle cloud's centre and radius, and which targets are far from it.
 pub(super) struct FarCloud {
     /// Centre z_c of the particles' bounding box and the largest distance R of a particle
@@ -86,22 +147,33 @@ impl FarCloud {
                 m
             })
             .collect();
-        // All strength sets at once per far target: one division and one term count for all.
+        // All strength sets at once per block of far targets: one η and one term count for
+        // all, the series summed across the block's lanes (vectorised).
         let width = 6 * strengths.len();
         let mut far_vals = vec![0.0; self.far.len() * width];
-        far_vals.par_chunks_mut(width).zip(self.far.par_iter()).with_min_len(256).for_each(|(o, &k)| {
-            let d = C64::new(tx[k], ty[k]) - zc;
-            let d2 = d.norm_sqr();
-            let ratio2 = radius * radius / d2;
-            let terms = (3..=p).find(|&t| ratio2 <= ratio2_for_terms[t]).unwrap_or(p);
-            // η = ρ/(z − z_c), one division for every set
-            let eta = d.conj() * (radius / d2);
-            for (s, (m, set)) in multipoles.iter().zip(strengths).enumerate() {
-                let (w, dw) = ex::m2p_at(&m[..terms], eta, radius, set.gradient());
-                // As in the leaf pass: w = u − iv, dw/dz = ∂u/∂x − i ∂v/∂x (irrotational here).
-                o[6 * s..6 * s + 6].copy_from_slice(&[w.re, -w.im, dw.re, -dw.im, -dw.im, -dw.re]);
-            }
-        });
+        let gradients: Vec<bool> = strengths.iter().map(Strength::gradient).collect();
+        far_vals.par_chunks_mut(width * FAR_LANES).zip(self.far.par_chunks(FAR_LANES)).with_min_len(64).for_each(
+            |(o, block)| {
+                let mut lanes = Lanes::default();
+                for (l, &k) in block.iter().enumerate() {
+                    lanes.set(l, C64::new(tx[k], ty[k]) - zc, radius);
+                }
+                // padding lanes repeat the first target
+                for l in block.len()..FAR_LANES {
+                    lanes.set(l, C64::new(tx[block[0]], ty[block[0]]) - zc, radius);
+                }
+                let ratio2 = lanes.ratio2.iter().copied().fold(0.0, f64::max);
+                let terms = (3..=p).find(|&t| ratio2 <= ratio2_for_terms[t]).unwrap_or(p);
+                for (s, (m, &gradient)) in multipoles.iter().zip(&gradients).enumerate() {
+                    let [w, dw] = lanes.m2p(&m[..terms], radius, gradient);
+                    for l in 0..block.len() {
+                        // As in the leaf pass: w = u − iv, dw/dz = ∂u/∂x − i ∂v/∂x (irrotational here).
+                        let (wr, wi, gr, gi) = (w[0][l], w[1][l], dw[0][l], dw[1][l]);
+                        o[l * width + 6 * s..l * width + 6 * s + 6].copy_from_slice(&[wr, -wi, gr, -gi, -gi, -gr]);
+                    }
+                }
+            },
+        );
         far_vals
     }
 
