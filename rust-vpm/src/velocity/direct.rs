@@ -119,31 +119,44 @@ pub fn p2p_split(
             (bx.iter().copied().fold(f64::INFINITY, f64::min), bx.iter().copied().fold(f64::NEG_INFINITY, f64::max));
         let (y0, y1) =
             (by.iter().copied().fold(f64::INFINITY, f64::min), by.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        // One pass: the sources beyond r_cut of the whole block go straight into the
+        // point-vortex sums, those within are set aside for the regularized kernel; no
+        // copies of the far sources (most of them).
         scratch.near.clear();
-        scratch.far.clear();
-        for j in 0..src.x.len() {
+        let far_reach = |j: usize| {
             let dx = (x0 - src.x[j]).max(src.x[j] - x1).max(0.0);
             let dy = (y0 - src.y[j]).max(src.y[j] - y1).max(0.0);
             let d2 = dx * dx + dy * dy;
-            let to = if d2 >= r2_cut && d2 > 0.0 { &mut scratch.far } else { &mut scratch.near };
-            to.x.push(src.x[j]);
-            to.y.push(src.y[j]);
-            to.k.push(src.k[j]);
-            to.a.push(src.a[j]);
-        }
-        let (near, far) = (scratch.near.slice(0..scratch.near.len()), scratch.far.slice(0..scratch.far.len()));
+            d2 >= r2_cut && d2 > 0.0
+        };
         let o = &mut out[start * nc..(start + n) * nc];
         if gradient {
+            let mut acc_far = [[0.0; LANES]; 6];
+            for j in 0..src.x.len() {
+                if far_reach(j) {
+                    point_gradient(src.x[j], src.y[j], src.k[j], &bx, &by, &mut acc_far);
+                } else {
+                    scratch.near.push(&src, j);
+                }
+            }
+            let near = scratch.near.slice(0..scratch.near.len());
             let acc = block_gradient(near, &bx, &by);
-            let acc_far = block_gradient_point(far, &bx, &by);
             for l in 0..n {
                 for c in 0..6 {
                     o[l * 6 + c] += acc[c][l] + acc_far[c][l];
                 }
             }
         } else {
+            let (mut fu, mut fv) = ([0.0; LANES], [0.0; LANES]);
+            for j in 0..src.x.len() {
+                if far_reach(j) {
+                    point_velocity(src.x[j], src.y[j], src.k[j], &bx, &by, &mut fu, &mut fv);
+                } else {
+                    scratch.near.push(&src, j);
+                }
+            }
+            let near = scratch.near.slice(0..scratch.near.len());
             let (au, av) = block_velocity(near, &bx, &by);
-            let (fu, fv) = block_velocity_point(far, &bx, &by);
             for l in 0..n {
                 o[l * 2] += au[l] + fu[l];
                 o[l * 2 + 1] += av[l] + fv[l];
@@ -153,11 +166,10 @@ pub fn p2p_split(
     }
 }
 
-/// Reusable buffers of [`p2p_split`].
+/// Reusable buffers of [`p2p_split`]: the sources near a block.
 #[derive(Debug, Default)]
 pub struct SplitScratch {
     near: Sources,
-    far: Sources,
 }
 
 impl Sources {
@@ -167,6 +179,15 @@ impl Sources {
         self.y.clear();
         self.k.clear();
         self.a.clear();
+    }
+
+    /// Append source `j` of `other`.
+    #[inline]
+    pub fn push(&mut self, other: &SourceSlice<'_>, j: usize) {
+        self.x.push(other.x[j]);
+        self.y.push(other.y[j]);
+        self.k.push(other.k[j]);
+        self.a.push(other.a[j]);
     }
 
     /// Append the sources `r` of `other`.
@@ -220,42 +241,41 @@ fn block_gradient(src: SourceSlice<'_>, bx: &[f64; LANES], by: &[f64; LANES]) ->
     acc
 }
 
+/// Add one point vortex's velocity (k = Γ/(2π)) at the block's targets.
 #[inline(always)]
-fn block_velocity_point(src: SourceSlice<'_>, bx: &[f64; LANES], by: &[f64; LANES]) -> ([f64; LANES], [f64; LANES]) {
-    let mut au = [0.0; LANES];
-    let mut av = [0.0; LANES];
-    for j in 0..src.x.len() {
-        let (xj, yj, kj) = (src.x[j], src.y[j], src.k[j]);
-        for l in 0..LANES {
-            let (dx, dy) = (bx[l] - xj, by[l] - yj);
-            let f = kj / (dx * dx + dy * dy);
-            au[l] -= dy * f;
-            av[l] += dx * f;
-        }
+fn point_velocity(
+    xj: f64,
+    yj: f64,
+    kj: f64,
+    bx: &[f64; LANES],
+    by: &[f64; LANES],
+    au: &mut [f64; LANES],
+    av: &mut [f64; LANES],
+) {
+    for l in 0..LANES {
+        let (dx, dy) = (bx[l] - xj, by[l] - yj);
+        let f = kj / (dx * dx + dy * dy);
+        au[l] -= dy * f;
+        av[l] += dx * f;
     }
-    (au, av)
 }
 
+/// Add one point vortex's velocity and gradient at the block's targets.
 #[inline(always)]
-fn block_gradient_point(src: SourceSlice<'_>, bx: &[f64; LANES], by: &[f64; LANES]) -> [[f64; LANES]; 6] {
-    let mut acc = [[0.0; LANES]; 6];
-    for j in 0..src.x.len() {
-        let (xj, yj, kj) = (src.x[j], src.y[j], src.k[j]);
-        for l in 0..LANES {
-            let (dx, dy) = (bx[l] - xj, by[l] - yj);
-            // F = 1/r², F' = −1/r⁴ in the formulas of `kernel::velocity_gradient`.
-            let inv = 1.0 / (dx * dx + dy * dy);
-            let f = kj * inv;
-            let kdf2 = -2.0 * f * inv;
-            acc[0][l] -= dy * f;
-            acc[1][l] += dx * f;
-            acc[2][l] -= kdf2 * dx * dy;
-            acc[3][l] -= f + kdf2 * dy * dy;
-            acc[4][l] += f + kdf2 * dx * dx;
-            acc[5][l] += kdf2 * dx * dy;
-        }
+fn point_gradient(xj: f64, yj: f64, kj: f64, bx: &[f64; LANES], by: &[f64; LANES], acc: &mut [[f64; LANES]; 6]) {
+    for l in 0..LANES {
+        let (dx, dy) = (bx[l] - xj, by[l] - yj);
+        // F = 1/r², F' = −1/r⁴ in the formulas of `kernel::velocity_gradient`.
+        let inv = 1.0 / (dx * dx + dy * dy);
+        let f = kj * inv;
+        let kdf2 = -2.0 * f * inv;
+        acc[0][l] -= dy * f;
+        acc[1][l] += dx * f;
+        acc[2][l] -= kdf2 * dx * dy;
+        acc[3][l] -= f + kdf2 * dy * dy;
+        acc[4][l] += f + kdf2 * dx * dx;
+        acc[5][l] += kdf2 * dx * dy;
     }
-    acc
 }
 
 /// Direct summation over all sources for every target, parallel over blocks of targets.

@@ -85,11 +85,10 @@ impl RateSources {
     }
 }
 
-/// Reusable buffers of [`p2p_rate_split`].
+/// Reusable buffers of [`p2p_rate_split`]: the sources near a block.
 #[derive(Debug, Default)]
 pub struct RateScratch {
     near: RateSources,
-    far: RateSources,
 }
 
 /// Add ∂û/∂t, ∂v̂/∂t (two values per target, interleaved) that `src` gives at the targets
@@ -113,17 +112,25 @@ pub fn p2p_rate_split(
             [bx.iter().copied().fold(f64::INFINITY, f64::min), bx.iter().copied().fold(f64::NEG_INFINITY, f64::max)];
         let [y0, y1] =
             [by.iter().copied().fold(f64::INFINITY, f64::min), by.iter().copied().fold(f64::NEG_INFINITY, f64::max)];
+        // One pass: far sources straight into the point-vortex sums, near ones set aside.
         scratch.near.clear();
-        scratch.far.clear();
+        let mut far = [[0.0; LANES]; 2];
         for j in range.clone() {
             let dx = (x0 - src.x[j]).max(src.x[j] - x1).max(0.0);
             let dy = (y0 - src.y[j]).max(src.y[j] - y1).max(0.0);
             let d2 = dx * dx + dy * dy;
-            let to = if d2 >= r2_cut && d2 > 0.0 { &mut scratch.far } else { &mut scratch.near };
-            to.extend_from(src, j..j + 1);
+            if d2 >= r2_cut && d2 > 0.0 {
+                let (xj, yj, kj, kd, uj, vj) = (src.x[j], src.y[j], src.k[j], src.kdot[j], src.u[j], src.v[j]);
+                for l in 0..LANES {
+                    let (du, dv) = kernel::velocity_rate_point(bx[l] - xj, by[l] - yj, kj, kd, uj, vj);
+                    far[0][l] += du;
+                    far[1][l] += dv;
+                }
+            } else {
+                scratch.near.extend_from(src, j..j + 1);
+            }
         }
-        let near = block_rate(&scratch.near, &bx, &by, false);
-        let far = block_rate(&scratch.far, &bx, &by, true);
+        let near = block_rate(&scratch.near, &bx, &by);
         for l in 0..n {
             out[(start + l) * 2] += near[0][l] + far[0][l];
             out[(start + l) * 2 + 1] += near[1][l] + far[1][l];
@@ -133,17 +140,13 @@ pub fn p2p_rate_split(
 }
 
 #[inline(always)]
-fn block_rate(src: &RateSources, bx: &[f64; LANES], by: &[f64; LANES], point: bool) -> [[f64; LANES]; 2] {
+fn block_rate(src: &RateSources, bx: &[f64; LANES], by: &[f64; LANES]) -> [[f64; LANES]; 2] {
     let mut acc = [[0.0; LANES]; 2];
     for j in 0..src.len() {
         let (xj, yj, kj, aj, kd, uj, vj) = (src.x[j], src.y[j], src.k[j], src.a[j], src.kdot[j], src.u[j], src.v[j]);
         for l in 0..LANES {
             let (dx, dy) = (bx[l] - xj, by[l] - yj);
-            let (du, dv) = if point {
-                kernel::velocity_rate_point(dx, dy, kj, kd, uj, vj)
-            } else {
-                kernel::velocity_rate(dx, dy, kj, aj, kd, uj, vj)
-            };
+            let (du, dv) = kernel::velocity_rate(dx, dy, kj, aj, kd, uj, vj);
             acc[0][l] += du;
             acc[1][l] += dv;
         }
@@ -162,7 +165,7 @@ pub fn direct_rate_sum(src: &RateSources, tx: &[f64], ty: &[f64]) -> Vec<f64> {
         let mut start = s;
         while start < e {
             let (n, bx, by) = load_block(&tx[..e], &ty[..e], start);
-            let acc = block_rate(src, &bx, &by, false);
+            let acc = block_rate(src, &bx, &by);
             for l in 0..n {
                 o[(start - s + l) * 2] += acc[0][l];
                 o[(start - s + l) * 2 + 1] += acc[1][l];
