@@ -8,6 +8,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include <cstdlib>
 
 // * * * * * * * * * * * * * * Static Data Members * * * * * * * * * * * * * //
 
@@ -48,15 +49,20 @@ const Foam::splitVelocity* Foam::splitVelocity::findActive(const objectRegistry&
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
-void Foam::splitVelocity::check(int status, const char* what) const
+void Foam::splitVelocity::libraryError
+(
+    const char* what,
+    const rust::Error& err
+) const
 {
-    if (status != VPM_OK)
-    {
-        FatalErrorInFunction
-            << "vortex particle library, " << what << ": " << vpm_last_error()
-            << nl << "    (time " << mesh_.time().timeName() << ")"
-            << exit(FatalError);
-    }
+    FatalErrorInFunction
+        << "vortex particle library, " << what << ": " << err.what()
+        << nl << "    (time " << mesh_.time().timeName() << ")"
+        << exit(FatalError);
+
+    // exit(FatalError) ends the run, or throws with FatalError.throwExceptions():
+    // it does not return, which the compiler cannot see
+    std::abort();
 }
 
 
@@ -80,38 +86,30 @@ void Foam::splitVelocity::xy
 bool Foam::splitVelocity::createLibrary(const fileName& config)
 {
     const Time& runTime = mesh_.time();
-    VpmSolver* vpm = nullptr;
-    check
+    const scalar duration = runTime.endTime().value() - runTime.value();
+    vpm_.reset
     (
-        vpm_create
+        new rust::Box<vpm::Solver>
         (
-            config.c_str(), nu_, runTime.endTime().value() - runTime.value(), &vpm
-        ),
-        config.c_str()
+            call(config.c_str(), [&]{ return vpm::create(config, nu_, duration); })
+        )
     );
 
     // A restart reads the particles written with the start time
     const fileName restart(runTime.timePath()/"uniform"/"vpmParticles.csv");
     if (isFile(restart))
     {
-        vpm_ = vpm;
-        check(vpm_read_particles(vpm_, restart.c_str()), restart.c_str());
+        call(restart.c_str(), [&]{ solver().read_particles(restart); });
         Info<< "splitVelocity: particles read from " << restart << endl;
     }
-    size_t n = 0;
-    check(vpm_particle_count(vpm, &n), "particle count");
-    int hasSeeding = 0;
-    check(vpm_has_seeding(vpm, &hasSeeding), "seeding");
-    seeding_ = hasSeeding;
-    if (n == 0 && !seeding_)
+    seeding_ = solver().has_seeding();
+    if (solver().particle_count() == 0 && !seeding_)
     {
         Info<< "splitVelocity: " << config.name()
             << " creates no particles: the stock solver" << nl << endl;
-        vpm_destroy(vpm);
-        vpm_ = nullptr;
+        vpm_.clear();
         return false;
     }
-    vpm_ = vpm;
     registryEntry_.reset(new registryEntry(*this));
     return true;
 }
@@ -145,11 +143,8 @@ void Foam::splitVelocity::checkCase(const fileName& config) const
 
 void Foam::splitVelocity::describe()
 {
-    char line[1024];
-    check(vpm_components(vpm_, line, sizeof(line)), "components");
-    components_ = line;
-    check(vpm_describe(vpm_, line, sizeof(line)), "describe");
-    Info<< "splitVelocity: " << line << nl
+    components_ = std::string(solver().components());
+    Info<< "splitVelocity: " << std::string(solver().describe()).c_str() << nl
         << "    U is the total velocity u = Utilde + Uhat;"
         << " the finite-volume equations solve for Utilde" << endl;
 }
@@ -171,7 +166,7 @@ Foam::splitVelocity::splitVelocity
     p_(p),
     nu_(nu),
     rho_(rho),
-    vpm_(nullptr),
+    vpm_(),
     centreSet_(0),
     cellSet_(0),
     segmentSet_(0),
@@ -252,7 +247,7 @@ Foam::splitVelocity::~splitVelocity()
 {
     // Out of the registry before the library goes
     registryEntry_.clear();
-    vpm_destroy(vpm_);
+    vpm_.clear();
 }
 
 

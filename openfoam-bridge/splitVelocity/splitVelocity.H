@@ -5,8 +5,8 @@ Class
 Description
     The split-velocity method (Huntley, Jones & Gaitonde, J. Aircraft 2019, Eqs. 10-15,
     20-25) for incompressible solvers: u = u~ + u^, with u^ induced by vortex particles
-    (rust-vpm through openfoam-bridge/include/vpm_bridge.h) and u~ solved by the finite
-    volume code.
+    (rust-vpm through the typed interface of openfoam-bridge/src/bridge.rs, whose C++
+    header cxx generates) and u~ solved by the finite volume code.
 
     - u~ is transported by the total flux phi = phi~ + phi^, phi^ = u^_f . S_f at face
       centres, the "grid flux" of a grid moving with -u^ (the DLR-TAU form); continuity
@@ -60,7 +60,7 @@ SourceFiles
 #include "regIOobject.H"
 #include <string>
 #include <vector>
-#include "vpm_bridge.h"
+#include "vpm_bridge/src/bridge.rs.h"
 
 namespace Foam
 {
@@ -123,8 +123,8 @@ class splitVelocity
         //- Density, for compressible solvers (null for incompressible ones)
         const volScalarField* rho_;
 
-        //- The particle solver, null when inactive
-        VpmSolver* vpm_;
+        //- The particle solver, empty when inactive
+        autoPtr<rust::Box<vpm::Solver>> vpm_;
 
         //- u~ [m/s]: what the finite volume equations solve for
         autoPtr<volVectorField> UtildePtr_;
@@ -295,8 +295,61 @@ class splitVelocity
 
         // The library (splitVelocity.C)
 
-            //- Abort with the library's message if status is not VPM_OK
-            void check(int status, const char* what) const;
+            //- The particle solver (the object must be active)
+            vpm::Solver& solver()
+            {
+                return *vpm_();
+            }
+
+            const vpm::Solver& solver() const
+            {
+                return *vpm_();
+            }
+
+            //- The result of a library call, f(); the library's error (a
+            //  rust::Error naming the call and the cause) stops the run with a
+            //  FatalError that says what was asked for
+            template<class Call>
+            auto call(const char* what, const Call& f) const -> decltype(f())
+            {
+                try
+                {
+                    return f();
+                }
+                catch (const rust::Error& err)
+                {
+                    libraryError(what, err);
+                }
+            }
+
+            //- Stop the run with a library error (what was asked for, and the
+            //  library's message)
+            [[noreturn]] void libraryError
+            (
+                const char* what,
+                const rust::Error& err
+            ) const;
+
+            //- A read-only or writable view of doubles, for the library
+            static rust::Slice<const double> input(const std::vector<double>& v)
+            {
+                return rust::Slice<const double>(v.data(), v.size());
+            }
+
+            static rust::Slice<const double> input(const UList<scalar>& v)
+            {
+                return rust::Slice<const double>(v.cdata(), size_t(v.size()));
+            }
+
+            static rust::Slice<double> output(std::vector<double>& v)
+            {
+                return rust::Slice<double>(v.data(), v.size());
+            }
+
+            static rust::Slice<double> output(UList<scalar>& v)
+            {
+                return rust::Slice<double>(v.data(), size_t(v.size()));
+            }
 
             //- x, y of a list of points
             static void xy
@@ -478,7 +531,7 @@ public:
             //- Is the coupling on?
             bool active() const
             {
-                return vpm_ != nullptr;
+                return vpm_.valid();
             }
 
             //- Did the run start from a time this solver wrote (Utilde and phiTilde

@@ -126,12 +126,7 @@ void Foam::splitVelocity::checkEnergy
 
 bool Foam::splitVelocity::hasEnthalpyDip() const
 {
-    int yes = 0;
-    if (active())
-    {
-        check(vpm_has_enthalpy_dip(vpm_, &yes), "enthalpy dip");
-    }
-    return yes != 0;
+    return active() && solver().has_enthalpy_dip();
 }
 
 
@@ -153,10 +148,16 @@ const Foam::volScalarField& Foam::splitVelocity::cellEnthalpyDip() const
             volScalarField& dip = cellDipPtr_.ref();
             std::vector<double> x, y;
             xy(mesh_.C().primitiveField(), x, y);
-            check
+            call
             (
-                vpm_enthalpy_dip(vpm_, x.size(), x.data(), y.data(), dip.primitiveFieldRef().begin()),
-                "enthalpy dip at the cell centres"
+                "enthalpy dip at the cell centres",
+                [&]
+                {
+                    solver().enthalpy_dip
+                    (
+                        input(x), input(y), output(dip.primitiveFieldRef())
+                    );
+                }
             );
             forAll(dip.boundaryField(), patchi)
             {
@@ -167,10 +168,10 @@ const Foam::volScalarField& Foam::splitVelocity::cellEnthalpyDip() const
                 }
                 xy(mesh_.boundary()[patchi].Cf(), x, y);
                 scalarField values(pf.size());
-                check
+                call
                 (
-                    vpm_enthalpy_dip(vpm_, x.size(), x.data(), y.data(), values.begin()),
-                    "enthalpy dip at the boundary faces"
+                    "enthalpy dip at the boundary faces",
+                    [&]{ solver().enthalpy_dip(input(x), input(y), output(values)); }
                 );
                 pf == values;
             }
@@ -245,14 +246,17 @@ const Foam::scalarField& Foam::splitVelocity::faceEnthalpyDip() const
             }
             if (n > 0)
             {
-                check
+                call
                 (
-                    vpm_face_enthalpy_dip
-                    (
-                        vpm_, n, x.data(), y.data(), nx.data(), ny.data(), h.data(),
-                        values.data()
-                    ),
-                    "enthalpy dip at the faces"
+                    "enthalpy dip at the faces",
+                    [&]
+                    {
+                        solver().face_enthalpy_dip
+                        (
+                            input(x), input(y), input(nx), input(ny), input(h),
+                            output(values)
+                        );
+                    }
                 );
             }
             scalarField& dip = faceDipPtr_.ref();

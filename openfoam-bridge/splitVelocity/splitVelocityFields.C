@@ -91,14 +91,10 @@ void Foam::splitVelocity::createFields()
 void Foam::splitVelocity::readComponents()
 {
     // Components ([sources], [output]): what is off is neither allocated nor evaluated
-    int on = 0;
-    check(vpm_wants(vpm_, "laplacian", &on), "components");
-    laplacian_ = on;
-    check(vpm_wants(vpm_, "energy", &on), "components");
-    energySource_ = on && rho_;
+    laplacian_ = solver().wants_laplacian();
+    energySource_ = solver().wants_energy() && rho_;
     cellAcceleration_ = rho_ && (energySource_ || debug);
-    check(vpm_wants(vpm_, "particle_output", &on), "components");
-    particleOutput_ = on;
+    particleOutput_ = solver().wants_particle_output();
     if (!particleOutput_)
     {
         Info<< "splitVelocity: particle output off: this run cannot be restarted"

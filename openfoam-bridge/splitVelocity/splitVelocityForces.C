@@ -79,13 +79,16 @@ void Foam::splitVelocity::evaluateCellAcceleration()
         uc[celli] = Ut[celli].x();
         vc[celli] = Ut[celli].y();
     }
-    check
+    call
     (
-        vpm_point_set_acceleration
-        (
-            vpm_, cellSet_, nCells, uc.data(), vc.data(), ax.data(), ay.data()
-        ),
-        "cell acceleration"
+        "cell acceleration",
+        [&]
+        {
+            solver().point_set_acceleration
+            (
+                cellSet_, input(uc), input(vc), output(ax), output(ay)
+            );
+        }
     );
     volVectorField::Internal& a = *accelerationPtr_;
     forAll(a, celli)
@@ -104,26 +107,39 @@ void Foam::splitVelocity::faceSources()
     if (rho_)
     {
         // The inviscid acceleration and Lap(u^) apart: rho and mu_eff vary
-        check
+        call
         (
-            vpm_segment_set_acceleration
-            (
-                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
-                lineIntegral.data(), laplacian_ ? laplacianIntegral.data() : nullptr
-            ),
-            "face sources"
+            "face sources",
+            [&]
+            {
+                solver().segment_set_acceleration
+                (
+                    segmentSet_, input(ua), input(va), input(ub), input(vb),
+                    output(lineIntegral)
+                );
+                if (laplacian_)
+                {
+                    solver().segment_set_laplacian
+                    (
+                        segmentSet_, output(laplacianIntegral)
+                    );
+                }
+            }
         );
     }
     else
     {
-        check
+        call
         (
-            vpm_segment_set_sources
-            (
-                vpm_, segmentSet_, nSeg, ua.data(), va.data(), ub.data(), vb.data(),
-                lineIntegral.data()
-            ),
-            "face sources"
+            "face sources",
+            [&]
+            {
+                solver().segment_set_sources
+                (
+                    segmentSet_, input(ua), input(va), input(ub), input(vb),
+                    output(lineIntegral)
+                );
+            }
         );
     }
     if (cellAcceleration_)

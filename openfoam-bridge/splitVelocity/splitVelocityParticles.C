@@ -1,7 +1,8 @@
 /*---------------------------------------------------------------------------*\
     splitVelocity: the particle field on the mesh. The library's point and segment
-    sets, the particles' advance with u~ sampled at each particle (the sampler), and
-    u^, phi^ (and the face sources' particle part) evaluated from them.
+    sets, the particles' advance with u~ sampled at each particle (the sampler, a
+    vpm::MeshSampler that the library calls), and u^, phi^ (and the face sources'
+    particle part) evaluated from them.
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
@@ -13,58 +14,72 @@
 namespace
 {
 
-//- What the particle sampler needs: u~ interpolated from the cell centres and the mesh
-//  points (volPointInterpolation), continuous across the faces, and the mid-plane z of
-//  the 2D mesh
-struct meshSampler
+//- The particle sampler, which the library calls during the advance: u~ interpolated
+//  from the cell centres and the mesh points (volPointInterpolation), continuous across
+//  the faces, at the particles in the mid-plane z of the 2D mesh
+class meshSampler
+:
+    public vpm::MeshSampler
 {
-    const Foam::meshSearch& search;
-    const Foam::interpolationCellPoint<Foam::vector>& Utilde;
-    Foam::scalar z;
-    //- Time spent sampling [s]
-    mutable double seconds;
-};
+    const Foam::meshSearch& search_;
+    const Foam::interpolationCellPoint<Foam::vector>& Utilde_;
+    const Foam::scalar z_;
 
-//- vpm_sampler: u~ at the points, inside = 0 where no cell holds the point
-extern "C" int sampleUtilde
-(
-    void* ctx,
-    size_t n,
-    const double* x,
-    const double* y,
-    double* u,
-    double* v,
-    unsigned char* inside
-)
-{
-    const meshSampler& s = *static_cast<const meshSampler*>(ctx);
-    Foam::clockTime clock;
-    Foam::label seed = -1;
-    for (size_t k = 0; k < n; ++k)
+public:
+
+    //- Time spent sampling [s]
+    double seconds = 0;
+
+    meshSampler
+    (
+        const Foam::meshSearch& search,
+        const Foam::interpolationCellPoint<Foam::vector>& Utilde,
+        const Foam::scalar z
+    )
+    :
+        search_(search),
+        Utilde_(Utilde),
+        z_(z)
+    {}
+
+    //- u~ at the points, inside = 0 where no cell holds the point
+    virtual void sample
+    (
+        rust::Slice<const double> x,
+        rust::Slice<const double> y,
+        rust::Slice<double> u,
+        rust::Slice<double> v,
+        rust::Slice<std::uint8_t> inside
+    )
     {
-        const Foam::point pt(x[k], y[k], s.z);
-        // Particles come in lattice order, so a walk from the previous particle's cell
-        // is short; the octree answers the first point and points outside the mesh
-        Foam::label celli = seed < 0 ? -1 : s.search.findCell(pt, seed, false);
-        if (celli < 0)
+        Foam::clockTime clock;
+        Foam::label seed = -1;
+        for (size_t k = 0; k < x.size(); ++k)
         {
-            celli = s.search.findCell(pt, -1, true);
+            const Foam::point pt(x[k], y[k], z_);
+            // Particles come in lattice order, so a walk from the previous particle's
+            // cell is short; the octree answers the first point and points outside the
+            // mesh
+            Foam::label celli = seed < 0 ? -1 : search_.findCell(pt, seed, false);
+            if (celli < 0)
+            {
+                celli = search_.findCell(pt, -1, true);
+            }
+            seed = celli < 0 ? seed : celli;
+            if (celli < 0)
+            {
+                u[k] = v[k] = 0;
+                inside[k] = 0;
+                continue;
+            }
+            const Foam::vector Ut = Utilde_.interpolate(pt, celli);
+            u[k] = Ut.x();
+            v[k] = Ut.y();
+            inside[k] = 1;
         }
-        seed = celli < 0 ? seed : celli;
-        if (celli < 0)
-        {
-            u[k] = v[k] = 0;
-            inside[k] = 0;
-            continue;
-        }
-        const Foam::vector Ut = s.Utilde.interpolate(pt, celli);
-        u[k] = Ut.x();
-        v[k] = Ut.y();
-        inside[k] = 1;
+        seconds += clock.elapsedTime();
     }
-    s.seconds += clock.elapsedTime();
-    return 0;
-}
+};
 
 } // End anonymous namespace
 
@@ -84,10 +99,10 @@ void Foam::splitVelocity::createPointSets()
         centres.append(mesh_.Cf().boundaryField()[patchi]);
     }
     xy(centres, x, y);
-    check
+    centreSet_ = call
     (
-        vpm_point_set_create(vpm_, x.size(), x.data(), y.data(), 0, &centreSet_),
-        "cell and face centres"
+        "cell and face centres",
+        [&]{ return solver().point_set_create(input(x), input(y), false); }
     );
 
     // Compressible: cell centres again, with grad u^ for the energy source's u~.s_m(u^)
@@ -95,13 +110,10 @@ void Foam::splitVelocity::createPointSets()
     if (cellAcceleration_)
     {
         xy(mesh_.C().primitiveField(), x, y);
-        check
+        cellSet_ = call
         (
-            vpm_point_set_create
-            (
-                vpm_, x.size(), x.data(), y.data(), VPM_WANT_GRADIENT, &cellSet_
-            ),
-            "cell centres with the gradient"
+            "cell centres with the gradient",
+            [&]{ return solver().point_set_create(input(x), input(y), true); }
         );
     }
 }
@@ -151,13 +163,16 @@ void Foam::splitVelocity::createSegmentSet()
     std::vector<double> x, y, bx, by;
     xy(a, x, y);
     xy(b, bx, by);
-    check
+    segmentSet_ = call
     (
-        vpm_segment_set_create
-        (
-            vpm_, x.size(), x.data(), y.data(), bx.data(), by.data(), &segmentSet_
-        ),
-        "face segments"
+        "face segments",
+        [&]
+        {
+            return solver().segment_set_create
+            (
+                input(x), input(y), input(bx), input(by)
+            );
+        }
     );
 }
 
@@ -170,7 +185,7 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
     clockTime clock;
 
     // u^ at cell centres, then at face centres (phi^ and the boundary values of u^)
-    check(vpm_point_set_update(vpm_, centreSet_, t), "cell and face centres");
+    call("cell and face centres", [&]{ solver().point_set_update(centreSet_, t); });
     label nPoints = mesh_.nCells() + mesh_.nInternalFaces();
     forAll(mesh_.boundary(), patchi)
     {
@@ -178,7 +193,7 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
         nPoints += mesh_.Cf().boundaryField()[patchi].size();
     }
     std::vector<double> u(nPoints), v(nPoints);
-    check(vpm_point_set_velocity(vpm_, centreSet_, u.size(), u.data(), v.data()), "u^");
+    call("u^", [&]{ solver().point_set_velocity(centreSet_, output(u), output(v)); });
     phaseTime_[1] = clock.timeIncrement();
     forAll(Uhat, celli)
     {
@@ -215,10 +230,14 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
     // The particle field along every face segment (and, compressible, at cell centres
     // with its gradient); the source then takes u~ from t^n
     clock.timeIncrement();
-    check(vpm_segment_set_update(vpm_, segmentSet_, t), "face segments");
+    call("face segments", [&]{ solver().segment_set_update(segmentSet_, t); });
     if (cellAcceleration_)
     {
-        check(vpm_point_set_update(vpm_, cellSet_, t), "cell centres with the gradient");
+        call
+        (
+            "cell centres with the gradient",
+            [&]{ solver().point_set_update(cellSet_, t); }
+        );
     }
     faceSources();
     phaseTime_[2] = clock.timeIncrement();
@@ -265,13 +284,12 @@ void Foam::splitVelocity::correct()
         // (docs/coupling.md, "Time levels")
         const interpolationCellPoint<vector> UtAtPoints(tUtParticles());
         meshSampler sampler
-        {
+        (
             search_(),
             UtAtPoints,
-            average(mesh_.C().primitiveField()).z(),
-            0
-        };
-        check(vpm_advance(vpm_, t0, dt, sampleUtilde, &sampler), "advance");
+            average(mesh_.C().primitiveField()).z()
+        );
+        call("advance", [&]{ solver().advance(t0, dt, sampler); });
         phaseTime_[3] = sampler.seconds;
     }
     phaseTime_[0] = clock.elapsedTime();

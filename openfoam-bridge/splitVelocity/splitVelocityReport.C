@@ -31,7 +31,7 @@ void Foam::splitVelocity::readState()
     const fileName state(runTime.timePath()/"uniform"/"vpmState.toml");
     if (isFile(state))
     {
-        check(vpm_read_state(vpm_, state.c_str()), state.c_str());
+        call(state.c_str(), [&]{ solver().read_state(state); });
     }
 }
 
@@ -71,15 +71,11 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::vorticity() const
     tmp<volVectorField> tw(new volVectorField("vorticity", fvc::curl(*UtildePtr_)));
     std::vector<double> x, y;
     xy(mesh_.C().primitiveField(), x, y);
-    std::vector<double> u(x.size()), v(x.size()), omega(x.size());
-    check
+    std::vector<double> omega(x.size());
+    call
     (
-        vpm_induce
-        (
-            vpm_, x.size(), x.data(), y.data(), u.data(), v.data(),
-            nullptr, omega.data(), nullptr, nullptr
-        ),
-        "cell vorticity"
+        "cell vorticity",
+        [&]{ solver().vorticity_at(input(x), input(y), output(omega)); }
     );
     volVectorField& w = tw.ref();
     forAll(w, celli)
@@ -104,21 +100,16 @@ void Foam::splitVelocity::write()
     volVectorField wHat("vorticityHat", w() - fvc::curl(*UtildePtr_));
     wHat.write();
 
-    char counts[512];
-    check(vpm_counters(vpm_, counts, sizeof(counts)), "counters");
-    Info<< "splitVelocity: evaluated since the start: " << counts << endl;
+    Info<< "splitVelocity: evaluated since the start: "
+        << std::string(solver().counters()).c_str() << endl;
     if (!particleOutput_)
     {
         return;
     }
     const fileName dir(mesh_.time().timePath()/"uniform");
     mkDir(dir);
-    check
-    (
-        vpm_write_particles(vpm_, (dir/"vpmParticles.csv").c_str()),
-        "write particles"
-    );
-    check(vpm_write_state(vpm_, (dir/"vpmState.toml").c_str()), "write state");
+    call("write particles", [&]{ solver().write_particles(dir/"vpmParticles.csv"); });
+    call("write state", [&]{ solver().write_state(dir/"vpmState.toml"); });
 }
 
 
@@ -144,15 +135,14 @@ void Foam::splitVelocity::report() const
         return;
     }
     checkHealth();
-    size_t n = 0, removed = 0, remeshes = 0;
-    check(vpm_particle_count(vpm_, &n), "particle count");
-    check(vpm_removed_count(vpm_, &removed), "removed count");
-    check(vpm_remesh_count(vpm_, &remeshes), "remesh count");
+    const size_t n = solver().particle_count();
+    const size_t removed = solver().removed_count();
+    const size_t remeshes = solver().remesh_count();
     // Invariants: circulation (particles, mesh curl u~, total), kinetic energy
     // 1/2 sum |u|^2 V (times rho compressible), per unit depth
     const scalar depth = mesh_.bounds().span().z();
-    double gammaParticles = 0;
-    check(vpm_circulation(vpm_, &gammaParticles), "circulation");
+    const double gammaParticles =
+        call("circulation", [&]{ return solver().circulation(); });
     const scalar gammaMesh =
         gSum(fvc::curl(*UtildePtr_)().primitiveField().component(vector::Z)*mesh_.V().field())
        /depth;
@@ -172,12 +162,11 @@ void Foam::splitVelocity::report() const
         << nl << "    active: " << components_.c_str() << endl;
     if (seeding_)
     {
-        size_t attempts = 0, last = 0, total = 0;
-        double gamma = 0;
-        check(vpm_seeding_counts(vpm_, &attempts, &last, &total, &gamma), "seeding counts");
+        const vpm::SeedingCounts c =
+            call("seeding counts", [&]{ return solver().seeding_counts(); });
         Info<< "splitVelocity: seeded = " << seededNow_ << " (attempts "
-            << label(attempts) << ", total " << label(total) << ", Gamma seeded "
-            << gamma << " m2/s, " << seedTime_ << " s)";
+            << label(c.attempts) << ", total " << label(c.total) << ", Gamma seeded "
+            << c.gamma << " m2/s, " << seedTime_ << " s)";
         if (seededNow_ > 0)
         {
             Info<< "; after the transfer max|Utilde + Uhat - U|/max|U| = " << transferError_;

@@ -18,20 +18,20 @@ void Foam::splitVelocity::createSeeding()
     scalarField size(sqrt(mesh_.V().field()/depth));
     std::vector<double> x, y;
     xy(mesh_.C().primitiveField(), x, y);
-    size_t nBand = 0;
-    check
+    const rust::Vec<size_t> band
     (
-        vpm_seeding_create(vpm_, x.size(), x.data(), y.data(), size.cdata(), &nBand),
-        "seeding line"
+        call
+        (
+            "seeding line",
+            [&]{ return solver().seeding_create(input(x), input(y), input(size)); }
+        )
     );
-    std::vector<size_t> band(nBand);
-    check(vpm_seeding_band(vpm_, nBand, band.data()), "seeding band");
-    seedBand_.setSize(nBand);
+    seedBand_.setSize(label(band.size()));
     forAll(seedBand_, i)
     {
         seedBand_[i] = label(band[i]);
     }
-    Info<< "splitVelocity: seeding line reads the vorticity of " << nBand
+    Info<< "splitVelocity: seeding line reads the vorticity of " << band.size()
         << " cells" << endl;
 }
 
@@ -75,7 +75,7 @@ void Foam::splitVelocity::seedingReference()
     // The relative threshold refers to the vortex peak on the mesh at the start
     const scalar peak =
         gMax(mag(fvc::curl(*UtildePtr_)().primitiveField().component(vector::Z))());
-    check(vpm_seeding_reference(vpm_, peak), "seeding reference");
+    call("seeding reference", [&]{ solver().seeding_reference(peak); });
     Info<< "splitVelocity: seeding threshold relative to |curl Utilde|max = " << peak
         << " 1/s at the start" << endl;
 }
@@ -130,9 +130,8 @@ void Foam::splitVelocity::seed()
         return;
     }
     const Time& runTime = mesh_.time();
-    int due = 0;
-    check(vpm_seeding_due(vpm_, size_t(runTime.timeIndex()), &due), "seeding due");
-    if (!due)
+    const size_t step = size_t(runTime.timeIndex());
+    if (!call("seeding due", [&]{ return solver().seeding_due(step); }))
     {
         return;
     }
@@ -145,11 +144,10 @@ void Foam::splitVelocity::seed()
     {
         omega[i] = curlZ(seedBand_[i]);
     }
-    size_t seeded = 0;
-    check
+    const size_t seeded = call
     (
-        vpm_seed(vpm_, runTime.deltaTValue(), omega.size(), omega.data(), &seeded),
-        "seeding"
+        "seeding",
+        [&]{ return solver().seed(runTime.deltaTValue(), input(omega)); }
     );
     seededNow_ = label(seeded);
     if (seeded > 0)
