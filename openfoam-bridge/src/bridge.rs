@@ -12,6 +12,7 @@
 //! `what()` "call: cause" ([`crate::error::Error`]). Units SI, 2D (x, y); equations of
 //! Huntley, Jones & Gaitonde, J. Aircraft 2019.
 
+use crate::solver::{create, Solver};
 use std::pin::Pin;
 
 pub use ffi::{MeshSampler, SeedingCounts};
@@ -174,9 +175,11 @@ pub mod ffi {
         ) -> Result<()>;
     }
 
-    // SAFETY: the declarations below must match openfoam-bridge/include/vpmMeshSampler.H;
-    // cxx checks that at C++ compile time (the generated glue takes a member pointer of the
-    // exact signature), so a mismatch fails the build instead of corrupting memory.
+    // SAFETY: the declarations below must match openfoam-bridge/include/vpmMeshSampler.H,
+    // which cxx checks at C++ compile time (the generated glue takes a member pointer of
+    // the exact signature), so a mismatch fails the build; and `sample` writes only within
+    // the slices it is given and keeps none of them once it returns (splitVelocity's
+    // meshSampler), so calling it from safe Rust is sound.
     unsafe extern "C++" {
         include!("vpmMeshSampler.H");
 
@@ -203,8 +206,6 @@ pub mod ffi {
 // change during the advance) keeps no thread-local state, so being called from another
 // thread than the one that made it is sound.
 unsafe impl Send for MeshSampler {}
-
-use crate::solver::{create, Solver};
 
 /// What the advance needs from a sampler: the C++ [`MeshSampler`], or a Rust one in tests.
 pub trait Sampler: Send {

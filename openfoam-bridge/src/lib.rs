@@ -25,17 +25,25 @@
 //! | [`fpenv`] | OpenFOAM's floating-point traps, masked while Rust computes |
 //!
 //! `unsafe` is confined to [`fpenv`] (two libc calls) and [`bridge`] (the declaration of the
-//! C++ sampler, and its `Send`).
+//! C++ sampler, and its `Send`); the other modules deny it.
 
+#[deny(unsafe_code)]
 pub mod advance;
 pub mod bridge;
+#[deny(unsafe_code)]
 pub mod dip;
+#[deny(unsafe_code)]
 pub mod error;
 pub mod fpenv;
+#[deny(unsafe_code)]
 pub mod particles;
+#[deny(unsafe_code)]
 pub mod report;
+#[deny(unsafe_code)]
 pub mod seeding;
+#[deny(unsafe_code)]
 pub mod sets;
+#[deny(unsafe_code)]
 pub mod solver;
 
 pub use error::{Error, Failure};
