@@ -33,11 +33,12 @@ pub struct Error {
     pub failure: Failure,
 }
 
-/// Run `body` with OpenFOAM's floating-point traps masked ([`crate::fpenv`]), naming a
-/// failure by `call`, and a panic too: nothing unwinds into C++.
-pub fn guard<T>(call: &'static str, body: impl FnOnce() -> Result<T, Failure>) -> Result<T, Error> {
+/// Run `body` on the bridge's thread pool ([`crate::pool`]) with OpenFOAM's floating-point
+/// traps masked ([`crate::fpenv`]), naming a failure by `call`, and a panic too: nothing
+/// unwinds into C++.
+pub fn guard<T: Send>(call: &'static str, body: impl FnOnce() -> Result<T, Failure> + Send) -> Result<T, Error> {
     let _fp = FpTrapsMasked::new();
-    match catch_unwind(AssertUnwindSafe(body)) {
+    match crate::pool::install(|| catch_unwind(AssertUnwindSafe(body))) {
         Ok(result) => result.map_err(|failure| Error { call, failure }),
         Err(payload) => Err(Error { call, failure: Failure::Panic(panic_message(payload.as_ref())) }),
     }

@@ -1,8 +1,8 @@
 //! OpenFOAM runs with FE_DIVBYZERO | FE_INVALID | FE_OVERFLOW trapping (FOAM_SIGFPE), while
 //! the kernels compute branch-free, e.g. exp of a large negative argument in lanes that are
 //! then masked out: harmless without traps, SIGFPE with them. Every fallible call therefore
-//! masks the traps while it runs ([`crate::error::guard`]), and rayon's workers mask them
-//! for good.
+//! masks the traps while it runs ([`crate::error::guard`]), and the bridge's rayon workers
+//! mask them for good ([`crate::pool`]).
 
 use std::ffi::c_int;
 
@@ -39,11 +39,4 @@ impl Drop for FpTrapsMasked {
         // SAFETY: restores the environment that feholdexcept saved in `self.0`.
         unsafe { fesetenv(&self.0) };
     }
-}
-
-/// rayon's workers inherit the FP environment of the thread that starts them, which might
-/// trap; make each one mask traps for good when it starts (once per process: later calls
-/// find the global pool built and do nothing).
-pub fn start_thread_pool() {
-    let _ = rayon::ThreadPoolBuilder::new().start_handler(|_| std::mem::forget(FpTrapsMasked::new())).build_global();
 }

@@ -23,6 +23,7 @@
 //! | [`dip`] | the particles' enthalpy dip |
 //! | [`error`] | the error type and the guard of every fallible call |
 //! | [`fpenv`] | OpenFOAM's floating-point traps, masked while Rust computes |
+//! | [`pool`] | the thread pool every call runs on (one hand-off per call, not per loop) |
 //!
 //! `unsafe` is confined to [`fpenv`] (two libc calls) and [`bridge`] (the declaration of the
 //! C++ sampler, and its `Send`); the other modules deny it.
@@ -37,6 +38,8 @@ pub mod error;
 pub mod fpenv;
 #[deny(unsafe_code)]
 pub mod particles;
+#[deny(unsafe_code)]
+pub mod pool;
 #[deny(unsafe_code)]
 pub mod report;
 #[deny(unsafe_code)]

@@ -2,7 +2,6 @@
 //! `rust::Box`), and the switches of its components that the C++ side reads once.
 
 use crate::error::{guard, usage, Error, Failure};
-use crate::fpenv::start_thread_pool;
 use cxx::CxxString;
 use rust_vpm::coupling::seeding::seeder::Seeder;
 use rust_vpm::coupling::sources::points::PointSet;
@@ -59,7 +58,6 @@ impl Solver {
     /// A solver from a coupling file, the CFD's laminar viscosity `nu` (m²/s) and the run's
     /// duration (s).
     pub fn new(path: &Path, nu: f64, duration: f64) -> Result<Self, Failure> {
-        start_thread_pool();
         let config = CouplingConfig::from_file(path)?;
         let laplacian = config.wants_laplacian(nu);
         Ok(Solver {

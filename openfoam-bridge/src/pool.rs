@@ -1,0 +1,37 @@
+//! The bridge's thread pool: every call runs on it ([`crate::error::guard`]).
+//!
+//! A parallel loop started from a thread outside a rayon pool (OpenFOAM's main thread) hands
+//! its work to the pool and sleeps until it is done, once per loop. A coupled step makes a
+//! few hundred such loops; on a busy 2-core machine each hand-off costs a wake-up of the
+//! workers and then of the caller, and they added up to a third of the library's time in
+//! vpmPisoFoam (the convected vortex: 8–11 ms a step against 5 ms for the same work inside
+//! the pool, `vpm bench --coupled`). Running the whole call on the pool makes one hand-off
+//! per call; the loops inside then split work among the workers directly. The particle
+//! sampler of the advance (C++) is then called from a worker thread, never from two at once.
+
+use crate::fpenv::FpTrapsMasked;
+use rayon::ThreadPool;
+use std::sync::OnceLock;
+
+static POOL: OnceLock<ThreadPool> = OnceLock::new();
+
+/// The pool, started on first use with a worker per core. rayon's workers inherit the FP
+/// environment of the thread that starts them, which might trap; each masks traps for good
+/// when it starts ([`crate::fpenv`]).
+fn pool() -> &'static ThreadPool {
+    POOL.get_or_init(|| {
+        rayon::ThreadPoolBuilder::new()
+            .thread_name(|i| format!("vpm-{i}"))
+            .start_handler(|_| std::mem::forget(FpTrapsMasked::new()))
+            .build()
+            .unwrap_or_else(|_| {
+                // A pool of one thread if the system refuses more (still off the caller).
+                rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("one worker thread")
+            })
+    })
+}
+
+/// Run `body` on the pool and wait for it.
+pub fn install<T: Send>(body: impl FnOnce() -> T + Send) -> T {
+    pool().install(body)
+}
