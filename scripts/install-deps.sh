@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Install what this project needs and is missing on a Debian 12 machine. Idempotent: a
 # second run only checks. Usage: scripts/install-deps.sh [rust] [python] [post]
-#   rust    the Rust toolchain (cargo, rustc >= 1.85) and a C compiler
+#   rust    the Rust toolchain (cargo, rustc >= 1.88) and a C compiler
 #   python  python3 with venv and pip (for the benchmark's peer and post-processing)
 #   post    the project's Python environment <repo>/.venv (foamlib, matplotlib, pyvista,
 #           meshio, from PyPI) and Debian's Mesa EGL for pyvista's off-screen rendering
@@ -43,8 +43,8 @@ if [ $want_rust -eq 1 ]; then
   fi
   ver=$(rustc --version | awk '{print $2}')
   major=${ver%%.*}; rest=${ver#*.}; minor=${rest%%.*}
-  if [ "$major" -lt 1 ] || { [ "$major" -eq 1 ] && [ "$minor" -lt 85 ]; }; then
-    echo "install-deps: rustc $ver is too old (need >= 1.85; install a toolchain with rustup)" >&2
+  if [ "$major" -lt 1 ] || { [ "$major" -eq 1 ] && [ "$minor" -lt 88 ]; }; then
+    echo "install-deps: rustc $ver is too old (need >= 1.88 (the cxx crate of the bridge); install a toolchain with rustup)" >&2
     exit 1
   fi
 fi
