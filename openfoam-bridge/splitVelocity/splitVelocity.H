@@ -57,6 +57,7 @@ SourceFiles
 #include "fvCFD.H"
 #include "clockTime.H"
 #include "meshSearch.H"
+#include "tetIndices.H"
 #include "regIOobject.H"
 #include <string>
 #include <vector>
@@ -173,6 +174,14 @@ class splitVelocity
 
         //- Cell search for the particle sampler
         autoPtr<meshSearch> search_;
+
+        //- The particle sampler's caches (splitVelocityParticles.C): every cell's
+        //  tetrahedra (polyMeshTetDecomposition::cellTetIndices, once: the mesh is
+        //  static), and the cell and tetrahedron that held each particle at the last
+        //  sample, tried first at the next
+        List<List<tetIndices>> cellTets_;
+        std::vector<label> particleCell_;
+        std::vector<label> particleTet_;
 
         //- Library point and segment sets (cellSet_: compressible, with the gradient)
         size_t centreSet_;

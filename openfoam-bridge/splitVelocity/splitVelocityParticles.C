@@ -6,7 +6,9 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
-#include "interpolationCellPoint.H"
+#include "cellPointWeight.H"
+#include "polyMeshTetDecomposition.H"
+#include "volPointInterpolation.H"
 #include <vector>
 
 // * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
@@ -16,14 +18,70 @@ namespace
 
 //- The particle sampler, which the library calls during the advance: u~ interpolated
 //  from the cell centres and the mesh points (volPointInterpolation), continuous across
-//  the faces, at the particles in the mid-plane z of the 2D mesh
+//  the faces, at the particles in the mid-plane z of the 2D mesh. It computes what
+//  interpolationCellPoint::interpolate(pt, celli) does (cellPointWeight: the first of the
+//  cell's tetrahedra that holds the point, else the nearest; the barycentric mix of the
+//  cell value and the tetrahedron's three point values), with the tetrahedra of every
+//  cell decomposed once rather than at each call, and tries first the tetrahedron that
+//  held the same particle at the previous sample: a particle moves a fraction of a cell
+//  per RK stage. (The per-call decomposition and search were a third of the sampling,
+//  and the sampling half of the library's time on the BVI.)
 class meshSampler
 :
     public vpm::MeshSampler
 {
+    const Foam::fvMesh& mesh_;
     const Foam::meshSearch& search_;
-    const Foam::interpolationCellPoint<Foam::vector>& Utilde_;
+    const Foam::volVectorField& Ut_;
+    const Foam::pointVectorField Utp_;
+    const Foam::List<Foam::List<Foam::tetIndices>>& cellTets_;
+    std::vector<Foam::label>& cell_;
+    std::vector<Foam::label>& tet_;
     const Foam::scalar z_;
+
+    //- The weights of the point in tetrahedron tetIs of cell celli, if it holds it
+    bool holds
+    (
+        const Foam::tetIndices& tetIs,
+        const Foam::point& pt,
+        const Foam::label celli,
+        Foam::barycentric& w
+    ) const
+    {
+        using Foam::cellPointWeight;
+        const Foam::scalar det = tetIs.tet(mesh_).pointToBarycentric(pt, w);
+        const Foam::scalar tol = cellPointWeight::tol;
+        return
+            Foam::mag(det/mesh_.cellVolumes()[celli]) > tol
+         && w[0] + tol > 0 && w[1] + tol > 0 && w[2] + tol > 0
+         && w[0] + w[1] + w[2] < 1 + tol;
+    }
+
+    //- cellPointWeight::findTetrahedron with the cached decomposition
+    Foam::label findTet(const Foam::point& pt, const Foam::label celli, Foam::barycentric& w) const
+    {
+        const Foam::List<Foam::tetIndices>& tets = cellTets_[celli];
+        forAll(tets, teti)
+        {
+            if (holds(tets[teti], pt, celli, w))
+            {
+                return teti;
+            }
+        }
+        Foam::scalar nearest = Foam::VGREAT;
+        Foam::label best = 0;
+        forAll(tets, teti)
+        {
+            const Foam::scalar d = tets[teti].tet(mesh_).nearestPoint(pt).distance();
+            if (d < nearest)
+            {
+                nearest = d;
+                best = teti;
+            }
+        }
+        w = tets[best].tet(mesh_).pointToBarycentric(pt);
+        return best;
+    }
 
 public:
 
@@ -33,12 +91,20 @@ public:
     meshSampler
     (
         const Foam::meshSearch& search,
-        const Foam::interpolationCellPoint<Foam::vector>& Utilde,
+        const Foam::volVectorField& Ut,
+        const Foam::List<Foam::List<Foam::tetIndices>>& cellTets,
+        std::vector<Foam::label>& cell,
+        std::vector<Foam::label>& tet,
         const Foam::scalar z
     )
     :
+        mesh_(Ut.mesh()),
         search_(search),
-        Utilde_(Utilde),
+        Ut_(Ut),
+        Utp_(Foam::volPointInterpolation::New(Ut.mesh()).interpolate(Ut)),
+        cellTets_(cellTets),
+        cell_(cell),
+        tet_(tet),
         z_(z)
     {}
 
@@ -53,26 +119,47 @@ public:
     )
     {
         Foam::clockTime clock;
+        // A different count: other particles (seeded, removed, remeshed), no memory
+        if (cell_.size() != x.size())
+        {
+            cell_.assign(x.size(), -1);
+            tet_.assign(x.size(), -1);
+        }
         Foam::label seed = -1;
+        Foam::barycentric w;
         for (size_t k = 0; k < x.size(); ++k)
         {
             const Foam::point pt(x[k], y[k], z_);
-            // Particles come in lattice order, so a walk from the previous particle's
-            // cell is short; the octree answers the first point and points outside the
-            // mesh
-            Foam::label celli = seed < 0 ? -1 : search_.findCell(pt, seed, false);
-            if (celli < 0)
+            Foam::label celli = cell_[k];
+            Foam::label teti = tet_[k];
+            if (celli < 0 || !holds(cellTets_[celli][teti], pt, celli, w))
             {
-                celli = search_.findCell(pt, -1, true);
+                // A walk from the particle's own last cell, else from the previous
+                // particle's (lattice order: a neighbour); the octree answers the
+                // first point and points outside the mesh
+                const Foam::label from = celli >= 0 ? celli : seed;
+                celli = from < 0 ? -1 : search_.findCell(pt, from, false);
+                if (celli < 0)
+                {
+                    celli = search_.findCell(pt, -1, true);
+                }
+                if (celli < 0)
+                {
+                    cell_[k] = tet_[k] = -1;
+                    u[k] = v[k] = 0;
+                    inside[k] = 0;
+                    continue;
+                }
+                teti = findTet(pt, celli, w);
             }
-            seed = celli < 0 ? seed : celli;
-            if (celli < 0)
-            {
-                u[k] = v[k] = 0;
-                inside[k] = 0;
-                continue;
-            }
-            const Foam::vector Ut = Utilde_.interpolate(pt, celli);
+            seed = cell_[k] = celli;
+            tet_[k] = teti;
+            // interpolationCellPoint::interpolate(cellPointWeight), term by term
+            const Foam::triFace fv(cellTets_[celli][teti].faceTriIs(mesh_));
+            Foam::vector Ut = Ut_[celli]*w[0];
+            Ut += Utp_[fv[0]]*w[1];
+            Ut += Utp_[fv[1]]*w[2];
+            Ut += Utp_[fv[2]]*w[3];
             u[k] = Ut.x();
             v[k] = Ut.y();
             inside[k] = 1;
@@ -282,11 +369,21 @@ void Foam::splitVelocity::correct()
         // L2 after 50 core radii from 0.062 to 0.049 (compressible vortex), 0.021 to
         // 0.014 (convected vortex) and the BVI lift error from 0.0235 to 0.0211
         // (docs/coupling.md, "Time levels")
-        const interpolationCellPoint<vector> UtAtPoints(tUtParticles());
+        if (cellTets_.size() != mesh_.nCells())
+        {
+            cellTets_.setSize(mesh_.nCells());
+            forAll(cellTets_, celli)
+            {
+                cellTets_[celli] = polyMeshTetDecomposition::cellTetIndices(mesh_, celli);
+            }
+        }
         meshSampler sampler
         (
             search_(),
-            UtAtPoints,
+            tUtParticles(),
+            cellTets_,
+            particleCell_,
+            particleTet_,
             average(mesh_.C().primitiveField()).z()
         );
         call("advance", [&]{ solver().advance(t0, dt, sampler); });

@@ -20,6 +20,7 @@ use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::CellList;
 use crate::particles::Particles;
+use crate::velocity::direct::LANES;
 use crate::velocity::kernel;
 use serde::Deserialize;
 
@@ -105,8 +106,9 @@ impl Diffusion {
         let scale = self.nu * inv_eps2 * self.volume * 4.0 * std::f64::consts::FRAC_1_PI * inv_eps2;
         // Σ_j (Γ_j − Γ_i) η_j = Σ_j Γ_j η_j − Γ_i Σ_j η_j, η_j = exp(−r²/ε²)
         let sums = cells.sum_near(&p.x, &p.y, r_cut * r_cut, |dx, dy, j| {
-            let eta = kernel::exp_neg(-(dx * dx + dy * dy) * inv_eps2);
-            [gamma[j] * eta, eta]
+            let eta: [f64; LANES] =
+                std::array::from_fn(|l| kernel::exp_neg(-(dx[l] * dx[l] + dy[l] * dy[l]) * inv_eps2));
+            [eta.map(|e| gamma[j] * e), eta]
         });
         for ((out, [ge, e]), gi) in dgamma.iter_mut().zip(sums).zip(&p.gamma) {
             *out = scale * (ge - gi * e);

@@ -124,7 +124,9 @@ impl CellList {
 impl CellList {
     /// Σ_j `term`(x − x_j, y − y_j, j) over the points j strictly within √`r2_cut` of each
     /// target (x, y) (j in the sorted order; `r2_cut` at most the radius the list was built
-    /// for, squared). The targets are grouped by bin into blocks of [`LANES`] that share
+    /// for, squared). `term` takes the offsets of a block of [`LANES`] targets from point
+    /// j and returns its C values for each lane, so that its body, not a call per lane,
+    /// is the vectorised loop. The targets are grouped by bin into blocks of [`LANES`] that share
     /// their bins' candidate runs, and each candidate is applied to the whole block with a
     /// distance mask: the loop vectorises across targets, with no reordering of any sum, so
     /// results are bit-identical whatever the thread count. Targets more than a bin outside
@@ -134,7 +136,7 @@ impl CellList {
         tx: &[f64],
         ty: &[f64],
         r2_cut: f64,
-        term: impl Fn(f64, f64, usize) -> [f64; C] + Sync,
+        term: impl Fn(&[f64; LANES], &[f64; LANES], usize) -> [[f64; LANES]; C] + Sync,
     ) -> Vec<[f64; C]> {
         let nb = self.nbx * self.nby;
         // Targets by bin (counting sort), those beyond the grid left out.
@@ -175,12 +177,13 @@ impl CellList {
                     for run in runs.iter() {
                         for j in run.clone() {
                             let (xj, yj) = (self.x[j], self.y[j]);
+                            let dx: [f64; LANES] = std::array::from_fn(|l| bx[l] - xj);
+                            let dy: [f64; LANES] = std::array::from_fn(|l| by[l] - yj);
+                            let t = term(&dx, &dy, j);
                             for l in 0..LANES {
-                                let (dx, dy) = (bx[l] - xj, by[l] - yj);
-                                let t = term(dx, dy, j);
-                                let inside = dx * dx + dy * dy < r2_cut;
+                                let inside = dx[l] * dx[l] + dy[l] * dy[l] < r2_cut;
                                 for c in 0..C {
-                                    acc[c][l] += if inside { t[c] } else { 0.0 };
+                                    acc[c][l] += if inside { t[c][l] } else { 0.0 };
                                 }
                             }
                         }

@@ -151,6 +151,13 @@ pub fn scully_vorticity(gamma: f64, rc2: f64, r2: f64) -> f64 {
     gamma * rc2 / (PI * (r2 + rc2) * (r2 + rc2))
 }
 
+/// ∇²ω of the Scully vortex: with s = r² + r_c², ω = A/s² (A = Γ r_c²/π) and
+/// ∇²ω = (1/r) d/dr (r dω/dr) = −8A (r_c² − 2r²)/s⁴.
+pub fn scully_vorticity_laplacian(gamma: f64, rc2: f64, r2: f64) -> f64 {
+    let s = r2 + rc2;
+    -8.0 * gamma * rc2 / PI * (rc2 - 2.0 * r2) / (s * s * s * s)
+}
+
 /// Analytic vorticity of a configured vortex at squared distance r² from its centre.
 /// A point vortex has none (it is seeded as one particle).
 pub fn vortex_vorticity(v: &VortexConfig, r2: f64) -> f64 {
@@ -193,9 +200,12 @@ pub enum Core {
     Blurred,
     /// The particle field is the vortex itself: a Lamb–Oseen vortex is seeded with core
     /// √(r_c² − 2σ²), which the particle blur widens back to r_c exactly (a Gaussian
-    /// convolved with a Gaussian). Coupled solvers need this: any difference between the
-    /// particle field and the vortex is left to the mesh, which smears it. Other models are
-    /// seeded as with `Blurred` (their blur is O(σ²/r_c²); Eq. 32 would remove it).
+    /// convolved with a Gaussian). A Scully core takes Γ_i = h²(ω − (σ²/2)∇²ω)(x_i): the
+    /// blur of variance σ² per axis adds (σ²/2)∇²ω + O(σ⁴∇⁴ω), so the particle field is
+    /// the vortex to O(σ⁴/r_c⁴) (the BVI's particles, σ = 0.16 r_c: the velocity within
+    /// 0.35% of its peak where the blurred core was 4.9% off). Coupled solvers need this:
+    /// any difference between the particle field and the vortex is left to the mesh,
+    /// which smears it.
     /// A compressible coupled solver's particles carry the core's enthalpy dip as well,
     /// seeded on the same lattices by [`crate::coupling::dip::seed_vortex_dips`].
     Exact,
@@ -222,9 +232,16 @@ pub fn seed_vortices(vortices: &[VortexConfig], h: f64, sigma: f64, spread2: f64
         }
         let seeded = seeded_core(v, k, sigma, core)?;
         let (offset_x, offset_y, _) = lattice_offsets(v, h, spread2);
+        let deblur = core == Core::Exact && v.kind == VortexKind::Scully;
+        let rc2 = v.core_radius.unwrap_or(0.0).powi(2);
         for (&dx, &dy) in offset_x.iter().zip(&offset_y) {
-            // Eq. 31: Γ_i = ω(x_i) h².
-            particles.push(v.x + dx, v.y + dy, vortex_vorticity(&seeded, dx * dx + dy * dy) * h * h, sigma);
+            let r2 = dx * dx + dy * dy;
+            // Eq. 31: Γ_i = ω(x_i) h² (less the blur's first term for an exact Scully core)
+            let mut omega = vortex_vorticity(&seeded, r2);
+            if deblur {
+                omega -= 0.5 * sigma * sigma * scully_vorticity_laplacian(v.gamma, rc2, r2);
+            }
+            particles.push(v.x + dx, v.y + dy, omega * h * h, sigma);
             labels.push(k);
         }
     }
@@ -277,6 +294,19 @@ pub fn lattice_offsets(v: &VortexConfig, h: f64, spread2: f64) -> (Vec<f64>, Vec
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn scully_laplacian_is_the_laplacian_of_the_vorticity() {
+        // Radial ∇²ω = ω'' + ω'/r by central differences in r.
+        let (g, rc2) = (-54.45, 0.05f64 * 0.05);
+        let w = |r: f64| scully_vorticity(g, rc2, r * r);
+        for r in [0.0101, 0.03, 0.05, 0.08, 0.2, 0.6] {
+            let d = 1e-5 * r;
+            let lap = (w(r + d) - 2.0 * w(r) + w(r - d)) / (d * d) + (w(r + d) - w(r - d)) / (2.0 * d * r);
+            let exact = scully_vorticity_laplacian(g, rc2, r * r);
+            assert!((lap - exact).abs() < 1e-5 * exact.abs().max(1e3), "r = {r}: {lap} vs {exact}");
+        }
+    }
 
     #[test]
     fn lamb_oseen_velocity_is_the_curl_partner_of_the_vorticity() {

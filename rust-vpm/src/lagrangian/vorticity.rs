@@ -14,7 +14,7 @@
 use crate::error::{Result, VpmError};
 use crate::lagrangian::neighbours::CellList;
 use crate::particles::Particles;
-use crate::velocity::direct::Sources;
+use crate::velocity::direct::{Sources, LANES};
 use crate::velocity::evaluate::validate_targets;
 use crate::velocity::kernel;
 use crate::velocity::options::EvalOptions;
@@ -33,7 +33,9 @@ pub fn vorticity_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<V
     check_inputs(p, tx, ty, tol)?;
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, false);
     let (cells, src) = near(p, r_cut);
-    let sums = cells.sum_near(tx, ty, r_cut * r_cut, |dx, dy, j| [kernel::vorticity(dx, dy, src.k[j], src.a[j])]);
+    let sums = cells.sum_near(tx, ty, r_cut * r_cut, |dx, dy, j| {
+        [std::array::from_fn(|l| kernel::vorticity(dx[l], dy[l], src.k[j], src.a[j]))]
+    });
     Ok(sums.into_iter().map(|[w]| w).collect())
 }
 
@@ -48,8 +50,11 @@ pub fn laplacian_at(p: &Particles, tx: &[f64], ty: &[f64], tol: f64) -> Result<(
     let r_cut = kernel::gaussian_cutoff_radius(p.sigma_max(), tol, true);
     let (cells, src) = near(p, r_cut);
     let sums = cells.sum_near(tx, ty, r_cut * r_cut, |dx, dy, j| {
-        let (lx, ly) = kernel::laplacian(dx, dy, src.k[j], src.a[j]);
-        [lx, ly]
+        let mut out = [[0.0; LANES]; 2];
+        for l in 0..LANES {
+            (out[0][l], out[1][l]) = kernel::laplacian(dx[l], dy[l], src.k[j], src.a[j]);
+        }
+        out
     });
     Ok(sums.into_iter().map(|[a, b]| (a, b)).unzip())
 }
