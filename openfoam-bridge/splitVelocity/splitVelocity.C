@@ -91,7 +91,7 @@ bool Foam::splitVelocity::createLibrary(const fileName& config)
     (
         new rust::Box<vpm::Solver>
         (
-            call(config.c_str(), [&]{ return vpm::create(config, nu_, duration); })
+            call(config.c_str(), [&]{ return vpm::create(config, nu_, duration, rho_ != nullptr); })
         )
     );
 

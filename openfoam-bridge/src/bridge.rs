@@ -40,8 +40,9 @@ pub mod ffi {
 
         /// A solver from a coupling file (`constant/vpmProperties.toml`), the CFD's laminar
         /// viscosity `nu` (m²/s) and the run's duration (s, widens the seeding radius for
-        /// viscous spreading).
-        fn create(path: &CxxString, nu: f64, duration: f64) -> Result<Box<Solver>>;
+        /// viscous spreading); a compressible solver's particles carry the core's
+        /// enthalpy dip too.
+        fn create(path: &CxxString, nu: f64, duration: f64, compressible: bool) -> Result<Box<Solver>>;
         /// `[sources] laplacian`: whether ν∇²û is evaluated.
         fn wants_laplacian(self: &Solver) -> bool;
         /// `[sources] energy`: the compressible energy source.

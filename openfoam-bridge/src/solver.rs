@@ -45,8 +45,8 @@ impl Counts {
 }
 
 /// `bridge::create`.
-pub fn create(path: &CxxString, nu: f64, duration: f64) -> Result<Box<Solver>, Error> {
-    guard("create", || Ok(Box::new(Solver::new(&path_of(path)?, nu, duration)?)))
+pub fn create(path: &CxxString, nu: f64, duration: f64, compressible: bool) -> Result<Box<Solver>, Error> {
+    guard("create", || Ok(Box::new(Solver::new(&path_of(path)?, nu, duration, compressible)?)))
 }
 
 /// A path from C++ (a `Foam::fileName`).
@@ -57,11 +57,11 @@ pub(crate) fn path_of(path: &CxxString) -> Result<PathBuf, Failure> {
 impl Solver {
     /// A solver from a coupling file, the CFD's laminar viscosity `nu` (m²/s) and the run's
     /// duration (s).
-    pub fn new(path: &Path, nu: f64, duration: f64) -> Result<Self, Failure> {
+    pub fn new(path: &Path, nu: f64, duration: f64, compressible: bool) -> Result<Self, Failure> {
         let config = CouplingConfig::from_file(path)?;
         let laplacian = config.wants_laplacian(nu);
         Ok(Solver {
-            coupler: Coupler::new(config, nu, duration)?,
+            coupler: Coupler::new(config, nu, duration, compressible)?,
             nu,
             point_sets: Vec::new(),
             segment_sets: Vec::new(),

@@ -10,7 +10,7 @@ pub const VORTEX: &str = "[particles]\nspacing = 0.02\n[free_stream]\nu = 1.0\n[
 
 /// `bridge::create` on a file, ν = 1e-4, a run of 1 s.
 pub fn create_at(path: &Path) -> Result<Solver, Error> {
-    guard("create", || Solver::new(path, 1e-4, 1.0))
+    guard("create", || Solver::new(path, 1e-4, 1.0, true))
 }
 
 /// A solver from coupling-file text (the folder holding the file lives as long as it).

@@ -163,7 +163,7 @@ impl CoupledStep {
         let grid = Grid::channel(n_cells);
         // The case's step: a third of a cell per step at U = 1 m/s
         let dt = grid.spacing() / 3.0;
-        let coupler = Coupler::new(config, NU, 1.0)?;
+        let coupler = Coupler::new(config, NU, 1.0, compressible)?;
         let centres = PointSet::new(grid.centres.0.clone(), grid.centres.1.clone(), Wants::default())?;
         let [ax, ay, bx, by] = grid.segments.clone();
         let segments = SegmentSet::new(ax, ay, bx, by, true)?;

@@ -39,10 +39,12 @@ pub struct Coupler {
 }
 
 impl Coupler {
-    /// Seed the configured vortices (their cores represented exactly, see
-    /// [`Core::Exact`], carrying their enthalpy dips, [`dip::seed_vortex_dips`]) for a run with laminar viscosity `nu` (m²/s) lasting `duration` (s),
-    /// which widens the seeding radius for viscous spreading.
-    pub fn new(config: CouplingConfig, nu: f64, duration: f64) -> Result<Self> {
+    /// Seed the configured vortices (their cores represented exactly, see [`Core::Exact`],
+    /// and, for a compressible solver (`dips`), carrying their enthalpy dips,
+    /// [`dip::seed_vortex_dips`], whose quadrature per particle an incompressible run would
+    /// pay for nothing) for a run with laminar viscosity `nu` (m²/s) lasting `duration`
+    /// (s), which widens the seeding radius for viscous spreading.
+    pub fn new(config: CouplingConfig, nu: f64, duration: f64, dips: bool) -> Result<Self> {
         if !(nu.is_finite() && nu >= 0.0) {
             return Err(VpmError::InvalidOption {
                 name: "nu",
@@ -61,7 +63,9 @@ impl Coupler {
         let diffuse = config.diffusion.enabled && nu > 0.0;
         let spread2 = if diffuse { 4.0 * nu * duration } else { 0.0 };
         let mut particles = seed_vortices(&config.vortices, h, sigma, spread2, Core::Exact)?.particles;
-        dip::seed_vortex_dips(&mut particles, &config.vortices, h, sigma, spread2)?;
+        if dips {
+            dip::seed_vortex_dips(&mut particles, &config.vortices, h, sigma, spread2)?;
+        }
         let diffusion = if diffuse { Some(Diffusion::for_lattice(nu, h, sigma)?) } else { None };
         // Diffusion is slow beside convection here (νΔt/σ² ≪ 1): one PSE rate per step.
         let stepper = Stepper::new(config.fmm.eval_options(), diffusion)?.with_diffusion_every_stage(false);
@@ -256,7 +260,7 @@ mod tests {
     #[test]
     fn seeded_velocity_is_the_exact_vortex() {
         let cfg = CouplingConfig::from_toml_str(CASE, Path::new("vpmProperties.toml")).unwrap();
-        let c = Coupler::new(cfg, 1e-4, 0.0).unwrap();
+        let c = Coupler::new(cfg, 1e-4, 0.0, true).unwrap();
         let xs: Vec<f64> = (0..60).map(|k| 0.005 + 0.01 * k as f64).collect();
         let ys = vec![0.0; xs.len()];
         let ind = induce(c.particles(), &xs, &ys, &c.eval_options(false)).unwrap().induced;
@@ -274,7 +278,7 @@ mod tests {
         let cfg = CouplingConfig::from_toml_str("[particles]\nspacing = 0.01\n", Path::new("p.toml")).unwrap();
         assert_eq!(cfg.particles.sigma(), 0.01);
         assert!(cfg.diffusion.enabled);
-        let c = Coupler::new(cfg, 1e-3, 1.0).unwrap();
+        let c = Coupler::new(cfg, 1e-3, 1.0, true).unwrap();
         assert!(c.particles().is_empty());
     }
 
@@ -287,7 +291,7 @@ mod tests {
         let cfg =
             CouplingConfig::from_toml_str(&CASE.replace("core_radius = 0.1", "core_radius = 0.02"), Path::new("p"))
                 .unwrap();
-        let e = Coupler::new(cfg, 0.0, 0.0).unwrap_err().to_string();
+        let e = Coupler::new(cfg, 0.0, 0.0, true).unwrap_err().to_string();
         assert!(e.contains("needs σ < r_c/√2"), "{e}");
     }
 
@@ -295,7 +299,7 @@ mod tests {
     #[test]
     fn particles_move_with_the_remaining_velocity_and_are_removed_outside() {
         let cfg = CouplingConfig::from_toml_str(CASE, Path::new("p")).unwrap();
-        let mut c = Coupler::new(cfg, 0.0, 0.0).unwrap();
+        let mut c = Coupler::new(cfg, 0.0, 0.0, true).unwrap();
         let g0 = c.particles().total_circulation();
         let cx = |p: &Particles| p.x.iter().zip(&p.gamma).map(|(x, g)| x * g).sum::<f64>() / p.total_circulation();
         for k in 0..10 {
