@@ -191,8 +191,12 @@ class Stability(unittest.TestCase):
                 path = os.path.join(inlet, name, "U")
                 with open(path) as f:
                     text = f.read()
-                text = re.sub(r"\(([-0-9.e]+) ([-0-9.e]+) 0\)",
-                              lambda m: "(%g %s 0)" % (1e4 * float(m.group(1)), m.group(2)), text)
+                # Any number format (setupFields writes "0.0" for the z component)
+                num = r"([-+0-9.eE]+)"
+                text, n = re.subn(r"\(%s %s %s\)" % (num, num, num),
+                                  lambda m: "(%g %s %s)" % (1e4 * float(m.group(1)),
+                                                            m.group(2), m.group(3)), text)
+                self.assertGreater(n, 0, f"no vectors changed in {path}")
                 with open(path, "w") as f:
                     f.write(text)
         log = ofcase.run(run, "vpmPisoFoam", log="vpmPisoFoam", timeout=300, check=False)
