@@ -14,8 +14,10 @@
 #   VPM_OPENFOAM_SRC   where install-openfoam.sh put the OpenFOAM sources (/opt/vpm/openfoam-src)
 #   VPM_JOBS           parallel compile jobs (default: number of cores)
 #   VPM_SKIP_INSTALL=1 skip the install checks (install-openfoam.sh, install-deps.sh)
+#   VPM_BIN_DIR        where the executables go (default: openfoam-bridge/bin, the folder
+#                      scripts/openfoam-env.sh puts on PATH): a scratch build beside the one in use
 #
-# Executables go to openfoam-bridge/bin/, objects and depfiles to
+# Executables go to openfoam-bridge/bin/ (or VPM_BIN_DIR), objects and depfiles to
 # openfoam-bridge/solvers/<solver>/Make/linux64GccDPInt32Opt/. Incremental: a run with nothing
 # changed takes seconds; a changed .C/.H recompiles what includes it, a changed Make/files or
 # Make/options recompiles the solver, a new Rust library relinks. The rules are in
@@ -24,7 +26,7 @@ set -euo pipefail
 
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 SOLVERS_DIR="$REPO/openfoam-bridge/solvers"
-BIN_DIR="$REPO/openfoam-bridge/bin"
+BIN_DIR="${VPM_BIN_DIR:-$REPO/openfoam-bridge/bin}"
 SRC_ROOT=${VPM_OPENFOAM_SRC:-/opt/vpm/openfoam-src}
 OF="$SRC_ROOT/openfoam-OpenFOAM-v1912.200626"
 JOBS=${VPM_JOBS:-$(nproc 2>/dev/null || echo 2)}

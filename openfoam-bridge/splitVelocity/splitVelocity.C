@@ -100,6 +100,7 @@ bool Foam::splitVelocity::createLibrary(const fileName& config)
     if (isFile(restart))
     {
         call(restart.c_str(), [&]{ solver().read_particles(restart); });
+        particlesRead_ = true;
         Info<< "splitVelocity: particles read from " << restart << endl;
     }
     seeding_ = solver().has_seeding();
@@ -202,10 +203,10 @@ Foam::splitVelocity::splitVelocity
     }
     checkCase(config);
     describe();
+    inheritNumerics();
     createFields();
     readComponents();
     search_.reset(new meshSearch(mesh_, polyMesh::FACE_PLANES));
-    setHealthScales();
     createPointSets();
     createSegmentSet();
     if (seeding_)
@@ -214,6 +215,7 @@ Foam::splitVelocity::splitVelocity
     }
     readState();
     initialiseUtilde();
+    setHealthScales();
     if (seeding_)
     {
         seedingReference();

@@ -22,8 +22,10 @@ Description
       strength rates (Eqs. 20-22).
     - Boundary conditions constrain the total velocity: fixed values give u~_b = u_b - u^_b,
       slip and symmetry planes get the flux phi~_b = -phi^_b so the total normal velocity
-      vanishes, zero-gradient stays zero-gradient in u~. The face force is zero on faces
-      whose flux the velocity condition fixes (all but fixed-pressure patches).
+      vanishes, zero-gradient stays zero-gradient in u~, mixed conditions (inletOutlet,
+      pressureInletOutletVelocity...) keep u's fraction with u~_ref = u_ref - u^_b.
+      The face force is zero on faces whose flux the velocity condition fixes (all but
+      fixed-pressure patches).
 
     Compressible solvers (constructed with rho; Eqs. 13-15, docs/coupling.md): phi~ is the
     mass flux rho_f u~_f.S_f, the hat flux rho_f phi^ and the face force
@@ -47,6 +49,7 @@ SourceFiles
     splitVelocitySeeding.C    seeding
     splitVelocityReport.C     writing, restart state, health checks and the report
     splitVelocityOptions.C    the case's fvOptions
+    splitVelocityNumerics.C   Utilde's schemes, solvers and relaxation from U's
     vpmDip.C                  the vpmDip interpolation scheme (vpmRhoPimpleFoam)
 
 \*---------------------------------------------------------------------------*/
@@ -189,7 +192,8 @@ class splitVelocity
         size_t segmentSet_;
 
         //- The blow-up check: a field beyond this factor times its scale at the start
-        //  (|u|, |p - p_mean| or 1/2 rho |u|^2, rho) stops the run
+        //  (|u| of cells, boundaries and u^; |p - p_mean|, 1/2 rho |u|^2 or rho c |u|;
+        //  rho) stops the run
         scalar healthBoundFactor_;
         scalar UScale_;
         scalar pRef_;
@@ -216,11 +220,19 @@ class splitVelocity
         //- Started from a time this solver wrote (Utilde and phiTilde read)?
         bool restarted_;
 
+        //- The particles read from the start time's uniform/vpmParticles.csv (not
+        //  made from [[vortex]]): the case's U then holds them
+        bool particlesRead_ = false;
+
         //- Patches whose velocity condition is a slip or symmetry one
         labelList slipPatches_;
 
         //- Patches whose velocity condition fixes the value
         labelList fixedValuePatches_;
+
+        //- Patches whose velocity condition is mixed or directionMixed
+        labelList mixedPatches_;
+        labelList directionMixedPatches_;
 
         //- The particles' enthalpy dip h^ [J/kg] at the cell centres and boundary
         //  faces, and its face values at the internal faces (enthalpyDip); valid until
@@ -271,15 +283,17 @@ class splitVelocity
             //- The library's active components and description, to the log
             void describe();
 
+            //- Utilde's schemes, solvers and relaxation factors from U's where the
+            //  case gives none (splitVelocityNumerics.C); again at each step if the
+            //  dictionaries were re-read
+            void inheritNumerics();
+
             //- u~ (read on a restart from a time this solver wrote), u^, phi^ and
             //  the face force
             void createFields();
 
             //- The components' switches, and the fields of those that are on
             void readComponents();
-
-            //- The scales of the blow-up check (checkHealth) from the start
-            void setHealthScales();
 
             //- Register the library's point sets: cell and face centres (and,
             //  compressible, cell centres with the gradient)
@@ -295,8 +309,18 @@ class splitVelocity
             //- The library's state written with the start time, if any
             void readState();
 
-            //- u^ at the start, then u~ = u - u^ and phi~ unless they were read
+            //- u^ at the start, then u~ = u - u^ (or u~ = U and u = U + u^, the
+            //  vortex superposed: initialVortexSuperposed) and phi~, unless read
             void initialiseUtilde();
+
+            //- Whether the [[vortex]] particles are added to the case's initial U
+            //  ([initial] vortex; auto: from the circulation U has where the particles'
+            //  vorticity lies)
+            bool initialVortexSuperposed() const;
+
+            //- The scales of the blow-up check (checkHealth) from the start, with
+            //  u^ evaluated
+            void setHealthScales();
 
             //- The seeding's relative threshold from the start's mesh vorticity
             void seedingReference();
@@ -387,7 +411,8 @@ class splitVelocity
             //  ones)
             wordList UtildePatchTypes();
 
-            //- u~_b = u_b - u^_b on fixed-value patches
+            //- u~_b = u_b - u^_b on fixed-value patches; on mixed ones, u's fraction
+            //  and gradient with u~_ref = u_ref - u^_b
             void constrainUtilde();
 
             //- Set phi~ on slip and symmetry patches to -phi^ (zero total normal flux)
@@ -636,6 +661,16 @@ public:
             //- Incompressible, after the pressure equation: Ut (HbyA - rAU grad(p))
             //  += rAU times the face force reconstructed
             void addForce(volVectorField& Ut, const volScalarField& rAU) const;
+
+            //- Foam::constrainHbyA for the equation of Ut, with the velocity's own
+            //  patch types deciding which patches fix HbyA (the stock one when
+            //  inactive)
+            tmp<volVectorField> constrainHbyA
+            (
+                const tmp<volVectorField>& tHbyA,
+                const volVectorField& Ut,
+                const volScalarField& p
+            ) const;
 
             //- phiTilde + phiHat (phiTilde itself when inactive)
             tmp<surfaceScalarField> totalFlux(const surfaceScalarField& phiTilde) const;

@@ -10,6 +10,11 @@
 #include "basicSymmetryFvPatchField.H"
 #include "zeroGradientFvPatchField.H"
 #include "fixedValueFvPatchField.H"
+#include "mixedFvPatchFields.H"
+#include "directionMixedFvPatchFields.H"
+#include "fvcCurl.H"
+#include "constrainHbyA.H"
+#include "fixedFluxExtrapolatedPressureFvPatchScalarField.H"
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
@@ -155,7 +160,18 @@ void Foam::splitVelocity::initialiseUtilde()
         return;
     }
 
-    Ut.primitiveFieldRef() = U_.primitiveField() - UhatPtr_().primitiveField();
+    if (initialVortexSuperposed())
+    {
+        // u~ = U of the case: the vortex is added to its flow, u = U + u^ (the
+        // boundary values stay the case's)
+        Ut.primitiveFieldRef() = U_.primitiveField();
+        U_.primitiveFieldRef() += UhatPtr_().primitiveField();
+        U_.correctBoundaryConditions();
+    }
+    else
+    {
+        Ut.primitiveFieldRef() = U_.primitiveField() - UhatPtr_().primitiveField();
+    }
     constrainUtilde();
     Ut.correctBoundaryConditions();
 
@@ -176,6 +192,84 @@ void Foam::splitVelocity::initialiseUtilde()
 }
 
 
+bool Foam::splitVelocity::initialVortexSuperposed() const
+{
+    // A restart's U (particles read) and a start without particles (seeding only) hold
+    // nothing to add
+    if (particlesRead_ || solver().particle_count() == 0)
+    {
+        return false;
+    }
+    const std::string mode(solver().initial_vortex());
+    if (mode != "auto")
+    {
+        Info<< "splitVelocity: [initial] vortex = \"" << mode.c_str() << "\": "
+            << (mode == "superposed"
+                ? "the [[vortex]] particles are added to the case's U (u = U + Uhat)"
+                : "the case's U holds the [[vortex]] vortices (Utilde = U - Uhat)")
+            << endl;
+        return mode == "superposed";
+    }
+
+    // The circulation of U over the cells where the particles' own vorticity is above
+    // 1e-3 of its peak, against the particles' over the same cells (the same cell sums:
+    // on a coarse mesh a vortex in U is smeared, but its circulation, a line integral
+    // around the region, is not)
+    std::vector<double> x, y;
+    xy(mesh_.C().primitiveField(), x, y);
+    std::vector<double> omegaHat(x.size());
+    call
+    (
+        "particle vorticity at the cells",
+        [&]{ solver().vorticity_at(input(x), input(y), output(omegaHat)); }
+    );
+    scalar peak = 0;
+    for (const double w : omegaHat)
+    {
+        peak = max(peak, mag(w));
+    }
+    reduce(peak, maxOp<scalar>());
+    const scalarField omegaU(fvc::curl(U_)().primitiveField().component(vector::Z));
+    const scalarField& V = mesh_.V();
+    scalar gammaHat = 0;
+    scalar gammaU = 0;
+    forAll(V, celli)
+    {
+        if (mag(omegaHat[celli]) >= 1e-3*peak && peak > 0)
+        {
+            gammaHat += omegaHat[celli]*V[celli];
+            gammaU += omegaU[celli]*V[celli];
+        }
+    }
+    reduce(gammaHat, sumOp<scalar>());
+    reduce(gammaU, sumOp<scalar>());
+    const scalar q = gammaHat != 0 ? gammaU/gammaHat : 0;
+    const scalar depth = mesh_.bounds().span().z();
+    Info<< "splitVelocity: [initial] vortex = \"auto\": where the particles' vorticity"
+        << " lies, U's circulation is " << gammaU/depth << " m2/s against the particles' "
+        << gammaHat/depth << " (ratio " << q << "): ";
+    if (mag(q - 1) <= 0.25)
+    {
+        Info<< "the case's U holds the vortex (Utilde = U - Uhat)" << endl;
+        return false;
+    }
+    if (mag(q) <= 0.25)
+    {
+        Info<< "the vortex is added to the case's U (u = U + Uhat)" << endl;
+        return true;
+    }
+    FatalErrorInFunction
+        << "[initial] vortex = \"auto\" cannot tell whether the case's initial U holds"
+        << " the [[vortex]] vortices: where their vorticity lies, U's circulation is "
+        << gammaU/depth << " m2/s against the particles' " << gammaHat/depth
+        << " (ratio " << q << "; within 0.25 of 1: held, within 0.25 of 0: added)."
+        << nl << "    Set [initial] vortex = \"superposed\" (add them to U) or \"in-u\""
+        << " (U holds them) in " << configFile(mesh_.time())
+        << exit(FatalError);
+    return false;
+}
+
+
 Foam::wordList Foam::splitVelocity::UtildePatchTypes()
 {
     const volVectorField::Boundary& Ub = U_.boundaryField();
@@ -183,12 +277,25 @@ Foam::wordList Foam::splitVelocity::UtildePatchTypes()
     forAll(Ub, patchi)
     {
         const fvPatchVectorField& pf = Ub[patchi];
-        // The fixedValue family (noSlip, uniformFixedValue, timeVaryingMapped...); mixed
-        // conditions such as inletOutlet also "fix values" but switch per face: unsupported
+        // The fixedValue family (noSlip, uniformFixedValue, timeVaryingMapped,
+        // flowRateInletVelocity, turbulentInlet...)
         if (isA<fixedValueFvPatchVectorField>(pf))
         {
             types[patchi] = "fixedValue";
             fixedValuePatches_.append(patchi);
+        }
+        // The mixed families (inletOutlet, freestream, freestreamVelocity, and
+        // pressureInletOutletVelocity's directionMixed): u~ gets a plain mixed
+        // condition whose coefficients follow u's at every step (constrainUtilde)
+        else if (isA<mixedFvPatchVectorField>(pf))
+        {
+            types[patchi] = mixedFvPatchVectorField::typeName;
+            mixedPatches_.append(patchi);
+        }
+        else if (isA<directionMixedFvPatchVectorField>(pf))
+        {
+            types[patchi] = directionMixedFvPatchVectorField::typeName;
+            directionMixedPatches_.append(patchi);
         }
         else if (isA<zeroGradientFvPatchVectorField>(pf))
         {
@@ -208,7 +315,10 @@ Foam::wordList Foam::splitVelocity::UtildePatchTypes()
             FatalErrorInFunction
                 << "patch " << pf.patch().name() << ": velocity condition '"
                 << pf.type() << "' is not supported by the split-velocity method."
-                << nl << "    Supported: the fixedValue family, zeroGradient,"
+                << nl << "    Supported: the fixedValue family (noSlip,"
+                << " flowRateInletVelocity, turbulentInlet...), the mixed family"
+                << " (inletOutlet, freestream, freestreamVelocity...),"
+                << " directionMixed (pressureInletOutletVelocity), zeroGradient,"
                 << " slip/symmetry/symmetryPlane, and constraint patches."
                 << exit(FatalError);
         }
@@ -220,10 +330,38 @@ Foam::wordList Foam::splitVelocity::UtildePatchTypes()
 void Foam::splitVelocity::constrainUtilde()
 {
     volVectorField& Ut = *UtildePtr_;
+    const volVectorField::Boundary& Uhatb = UhatPtr_().boundaryField();
     for (const label patchi : fixedValuePatches_)
     {
-        Ut.boundaryFieldRef()[patchi] ==
-            U_.boundaryField()[patchi] - UhatPtr_().boundaryField()[patchi];
+        Ut.boundaryFieldRef()[patchi] == U_.boundaryField()[patchi] - Uhatb[patchi];
+    }
+
+    // A mixed condition on u, u_b = f u_ref + (1 - f)(u_P + g/delta), holds for u~ with
+    // u~_ref = u_ref - u^_b, the same fraction f (u's own, which inletOutlet and
+    // pressureInletOutletVelocity set from the total flux phi) and the same gradient:
+    // where u is fixed, u~ + u^ is; where it is zero-gradient, u~ is, as on zeroGradient
+    // patches (the gradient of u^ across the face is not added)
+    for (const label patchi : mixedPatches_)
+    {
+        const mixedFvPatchVectorField& Up =
+            refCast<const mixedFvPatchVectorField>(U_.boundaryField()[patchi]);
+        mixedFvPatchVectorField& Utp =
+            refCast<mixedFvPatchVectorField>(Ut.boundaryFieldRef()[patchi]);
+        Utp.refValue() = Up.refValue() - Uhatb[patchi];
+        Utp.refGrad() = Up.refGrad();
+        Utp.valueFraction() = Up.valueFraction();
+        Utp.evaluate();
+    }
+    for (const label patchi : directionMixedPatches_)
+    {
+        const directionMixedFvPatchVectorField& Up =
+            refCast<const directionMixedFvPatchVectorField>(U_.boundaryField()[patchi]);
+        directionMixedFvPatchVectorField& Utp =
+            refCast<directionMixedFvPatchVectorField>(Ut.boundaryFieldRef()[patchi]);
+        Utp.refValue() = Up.refValue() - Uhatb[patchi];
+        Utp.refGrad() = Up.refGrad();
+        Utp.valueFraction() = Up.valueFraction();
+        Utp.evaluate();
     }
 }
 
@@ -265,6 +403,45 @@ Foam::splitVelocity::totalFlux(const surfaceScalarField& phiTilde) const
         return tmp<surfaceScalarField>(phiTilde);
     }
     return phiTilde + phiHat();
+}
+
+
+Foam::tmp<Foam::volVectorField> Foam::splitVelocity::constrainHbyA
+(
+    const tmp<volVectorField>& tHbyA,
+    const volVectorField& Ut,
+    const volScalarField& p
+) const
+{
+    if (!active())
+    {
+        return Foam::constrainHbyA(tHbyA, Ut, p);
+    }
+    // Foam::constrainHbyA with u's patch types deciding where HbyA takes the boundary
+    // values of u~: the plain mixed conditions of u~ stand for inletOutlet and
+    // pressureInletOutletVelocity, which are assignable (HbyA of the equation there,
+    // as in the stock solver), where mixed itself is not
+    tmp<volVectorField> tHbyANew
+    (
+        tHbyA.isTmp()
+      ? tHbyA
+      : tmp<volVectorField>(new volVectorField("HbyA", tHbyA))
+    );
+    volVectorField& HbyA = tHbyANew.ref();
+    HbyA.rename("HbyA");
+    volVectorField::Boundary& HbyAbf = HbyA.boundaryFieldRef();
+    forAll(U_.boundaryField(), patchi)
+    {
+        if
+        (
+           !U_.boundaryField()[patchi].assignable()
+        && !isA<fixedFluxExtrapolatedPressureFvPatchScalarField>(p.boundaryField()[patchi])
+        )
+        {
+            HbyAbf[patchi] = Ut.boundaryField()[patchi];
+        }
+    }
+    return tHbyANew;
 }
 
 

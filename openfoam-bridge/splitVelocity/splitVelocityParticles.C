@@ -339,6 +339,8 @@ void Foam::splitVelocity::correct()
     {
         return;
     }
+    // (a re-read fvSchemes or fvSolution has lost Utilde's entries taken from U's)
+    inheritNumerics();
     clockTime clock;
     const Time& runTime = mesh_.time();
     const scalar dt = runTime.deltaTValue();

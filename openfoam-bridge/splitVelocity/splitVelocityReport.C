@@ -6,6 +6,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "emptyFvPatchFields.H"
 #include <cmath>
 #include <vector>
 
@@ -13,13 +14,32 @@
 
 void Foam::splitVelocity::setHealthScales()
 {
-    // Scales for the blow-up check (checkHealth): the largest |u|, |p - p_mean| and rho
-    // at the start
-    UScale_ = max(gMax(mag(U_.primitiveField())()), SMALL);
+    // Scales for the blow-up check (checkHealth), from the start: the largest |u| of the
+    // cells, of the boundary values (a lid, an inlet) and of the particles' u^, so that a
+    // case that starts from rest is not held to a zero scale; |p - p_mean| no less than
+    // the dynamic pressure 1/2 rho |u|^2 and, compressible, the acoustic rho c |u| of
+    // a flow started impulsively (c from the mean p and rho with gamma 1.4: a scale)
+    scalar UMax = gMax(mag(U_.primitiveField())());
+    forAll(U_.boundaryField(), patchi)
+    {
+        const fvPatchVectorField& Ub = U_.boundaryField()[patchi];
+        if (!isA<emptyFvPatchVectorField>(Ub) && Ub.size())
+        {
+            UMax = max(UMax, max(mag(Ub)));
+        }
+    }
+    reduce(UMax, maxOp<scalar>());
+    UMax = max(UMax, gMax(mag(UhatPtr_().primitiveField())()));
+    UScale_ = max(UMax, SMALL);
+    rhoScale_ = rho_ ? gMax(rho_->primitiveField()) : 1.0;
     pRef_ = gAverage(p_.primitiveField());
     pScale_ = gMax(mag(p_.primitiveField() - pRef_)());
-    pScale_ = max(pScale_, 0.5*sqr(UScale_)*(rho_ ? gMax(rho_->primitiveField()) : 1.0));
-    rhoScale_ = rho_ ? gMax(rho_->primitiveField()) : 1.0;
+    pScale_ = max(pScale_, 0.5*sqr(UScale_)*rhoScale_);
+    if (rho_)
+    {
+        const scalar c = sqrt(1.4*max(pRef_, SMALL)/max(rhoScale_, SMALL));
+        pScale_ = max(pScale_, rhoScale_*c*UScale_);
+    }
 }
 
 

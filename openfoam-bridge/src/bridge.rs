@@ -51,6 +51,9 @@ pub mod ffi {
         fn wants_particle_output(self: &Solver) -> bool;
         /// Whether the coupling file has a `[seeding]` table.
         fn has_seeding(self: &Solver) -> bool;
+        /// `[initial] vortex`: "auto", "superposed" or "in-u" (how the `[[vortex]]`
+        /// particles meet the case's initial U).
+        fn initial_vortex(self: &Solver) -> String;
 
         // The log (report.rs).
 

@@ -86,6 +86,10 @@ impl Solver {
     pub fn has_seeding(&self) -> bool {
         self.coupler.config().seeding.is_some()
     }
+
+    pub fn initial_vortex(&self) -> String {
+        self.coupler.config().initial.vortex.as_str().to_string()
+    }
 }
 
 #[cfg(test)]

@@ -1,5 +1,6 @@
 volScalarField rAU(1.0/UEqn.A());
-volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), Ut, p));
+// Split velocity: U's patch types decide where HbyA is fixed (Ut's mixed patches)
+volVectorField HbyA(vpm.constrainHbyA(rAU*UEqn.H(), Ut, p));
 surfaceScalarField phiHbyA
 (
     "phiHbyA",

@@ -9,7 +9,8 @@ const volScalarField psip0(psi*p);
 
 volScalarField rAU(1.0/UEqn.A());
 surfaceScalarField rhorAUf("rhorAUf", fvc::interpolate(rho*rAU));
-volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), Ut, p));
+// Split velocity: U's patch types decide where HbyA is fixed (Ut's mixed patches)
+volVectorField HbyA(vpm.constrainHbyA(rAU*UEqn.H(), Ut, p));
 
 if (pimple.nCorrPISO() <= 1)
 {

@@ -48,6 +48,44 @@ pub struct CouplingConfig {
     /// `[output]`: what the solver writes besides the fields.
     #[serde(default)]
     pub output: CouplingOutputConfig,
+    /// `[initial]`: how the `[[vortex]]` particles relate to the case's initial U.
+    #[serde(default)]
+    pub initial: InitialConfig,
+}
+
+/// `[initial]` of a coupled solver.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialConfig {
+    /// `vortex`: whether the case's initial U already holds the `[[vortex]]` vortices.
+    #[serde(default)]
+    pub vortex: InitialVortex,
+}
+
+/// How the `[[vortex]]` particles meet the case's initial U (a start without particle
+/// files; a restart's U always holds them).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitialVortex {
+    /// Decided from the mesh: the circulation of U where the particles' vorticity lies,
+    /// against theirs (the solver's log says which it found, and stops if neither).
+    #[default]
+    Auto,
+    /// The vortices are added to the flow: u = U + û (the case's U has no vortex).
+    Superposed,
+    /// U already holds the vortices (as a stock run of the same case needs): ũ = U − û.
+    InU,
+}
+
+impl InitialVortex {
+    /// The key's value as written in the file.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            InitialVortex::Auto => "auto",
+            InitialVortex::Superposed => "superposed",
+            InitialVortex::InU => "in-u",
+        }
+    }
 }
 
 /// `[output]` of a coupled solver.
@@ -141,6 +179,27 @@ mod tests {
                 }
                 other => panic!("{l2}: expected a Config error, got {other:?}"),
             }
+        }
+    }
+
+    /// `[initial] vortex` takes auto (the default), superposed and in-u; anything else is
+    /// a config error at the key's line that lists the valid values.
+    #[test]
+    fn initial_vortex_values_and_a_wrong_one() {
+        let base = "[particles]\nspacing = 0.02\n";
+        let c = CouplingConfig::from_toml_str(base, Path::new("t.toml")).unwrap();
+        assert_eq!(c.initial.vortex, InitialVortex::Auto);
+        for (v, want) in [("auto", InitialVortex::Auto), ("superposed", InitialVortex::Superposed), ("in-u", InitialVortex::InU)] {
+            let c = CouplingConfig::from_toml_str(&format!("{base}[initial]\nvortex = \"{v}\"\n"), Path::new("t.toml")).unwrap();
+            assert_eq!(c.initial.vortex, want);
+            assert_eq!(want.as_str(), v);
+        }
+        match CouplingConfig::from_toml_str(&format!("{base}[initial]\nvortex = \"added\"\n"), Path::new("t.toml")) {
+            Err(VpmError::Config { line, message, .. }) => {
+                assert_eq!(line, 4, "{message}");
+                assert!(message.contains("superposed") && message.contains("in-u"), "{message}");
+            }
+            other => panic!("expected a Config error, got {other:?}"),
         }
     }
 }
