@@ -49,6 +49,10 @@ def set_vortex_gamma(case, gamma):
         text = f.read()
     text, n = re.subn(r"^gamma\s*=\s*[-+0-9.eE]+", f"gamma = {gamma!r}", text, flags=re.M)
     assert n == 1, f"{path}: expected one vortex gamma"
+    # setupFields writes this vortex into U, but one of negligible strength is below the
+    # written precision of a flow at 174 m/s: [initial] vortex = "auto" cannot tell
+    # whether U holds it (and stops saying so), so the test says
+    text += '\n[initial]\nvortex = "in-u"\n'
     with open(path, "w") as f:
         f.write(text)
 

@@ -151,10 +151,10 @@ class BadInput(unittest.TestCase):
             i = text.index("outlet")
             j = text.index("}", i)
             with open(u, "w") as f:
-                f.write(text[:i] + "outlet\n    {\n        type inletOutlet;\n"
-                        "        inletValue uniform (0 0 0);\n        value uniform (1 0 0);\n    "
+                f.write(text[:i] + "outlet\n    {\n        type fixedGradient;\n"
+                        "        gradient uniform (0 0 0);\n        value uniform (1 0 0);\n    "
                         + text[j:])
-            self.run_fails(run, "patch outlet", "inletOutlet", "not supported by the split-velocity")
+            self.run_fails(run, "patch outlet", "fixedGradient", "not supported by the split-velocity")
 
 
 if __name__ == "__main__":
