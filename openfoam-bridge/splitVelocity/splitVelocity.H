@@ -314,8 +314,8 @@ class splitVelocity
             void initialiseUtilde();
 
             //- Whether the [[vortex]] particles are added to the case's initial U
-            //  ([initial] vortex; auto: from the circulation U has where the particles'
-            //  vorticity lies)
+            //  ([initial] vortex; auto: from U's circulation around the particles
+            //  against theirs)
             bool initialVortexSuperposed() const;
 
             //- The scales of the blow-up check (checkHealth) from the start, with

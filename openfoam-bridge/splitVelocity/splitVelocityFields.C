@@ -211,43 +211,36 @@ bool Foam::splitVelocity::initialVortexSuperposed() const
         return mode == "superposed";
     }
 
-    // The circulation of U over the cells where the particles' own vorticity is above
-    // 1e-3 of its peak, against the particles' over the same cells (the same cell sums:
-    // on a coarse mesh a vortex in U is smeared, but its circulation, a line integral
-    // around the region, is not)
-    std::vector<double> x, y;
-    xy(mesh_.C().primitiveField(), x, y);
-    std::vector<double> omegaHat(x.size());
-    call
-    (
-        "particle vorticity at the cells",
-        [&]{ solver().vorticity_at(input(x), input(y), output(omegaHat)); }
-    );
-    scalar peak = 0;
-    for (const double w : omegaHat)
-    {
-        peak = max(peak, mag(w));
-    }
-    reduce(peak, maxOp<scalar>());
+    // U's circulation around the particles, the sum of its curl over the cells of their
+    // bounding box widened by two cells (a line integral around the region: a coarse
+    // mesh smears a vortex held in U but keeps its circulation), against the particles'
+    // own: equal if U holds them, zero if its flow has no vorticity there
+    const rust::Vec<double> box(solver().particle_extent());
+    const scalar depth = mesh_.bounds().span().z();
     const scalarField omegaU(fvc::curl(U_)().primitiveField().component(vector::Z));
     const scalarField& V = mesh_.V();
-    scalar gammaHat = 0;
+    const vectorField& C = mesh_.C().primitiveField();
     scalar gammaU = 0;
     forAll(V, celli)
     {
-        if (mag(omegaHat[celli]) >= 1e-3*peak && peak > 0)
+        const scalar margin = 2*sqrt(V[celli]/depth);
+        if
+        (
+            C[celli].x() >= box[0] - margin && C[celli].x() <= box[2] + margin
+         && C[celli].y() >= box[1] - margin && C[celli].y() <= box[3] + margin
+        )
         {
-            gammaHat += omegaHat[celli]*V[celli];
             gammaU += omegaU[celli]*V[celli];
         }
     }
-    reduce(gammaHat, sumOp<scalar>());
     reduce(gammaU, sumOp<scalar>());
-    const scalar q = gammaHat != 0 ? gammaU/gammaHat : 0;
-    const scalar depth = mesh_.bounds().span().z();
-    Info<< "splitVelocity: [initial] vortex = \"auto\": where the particles' vorticity"
-        << " lies, U's circulation is " << gammaU/depth << " m2/s against the particles' "
-        << gammaHat/depth << " (ratio " << q << "): ";
+    gammaU /= depth;
+    const scalar gammaHat = call("circulation", [&]{ return solver().circulation(); });
+    // (vortices of both signs whose circulations nearly cancel leave nothing to compare)
+    const scalar q = mag(gammaHat) > 0.1*box[4] ? gammaU/gammaHat : GREAT;
+    Info<< "splitVelocity: [initial] vortex = \"auto\": around the particles, U's"
+        << " circulation is " << gammaU << " m2/s against theirs " << gammaHat
+        << " (ratio " << q << "): ";
     if (mag(q - 1) <= 0.25)
     {
         Info<< "the case's U holds the vortex (Utilde = U - Uhat)" << endl;
@@ -260,9 +253,10 @@ bool Foam::splitVelocity::initialVortexSuperposed() const
     }
     FatalErrorInFunction
         << "[initial] vortex = \"auto\" cannot tell whether the case's initial U holds"
-        << " the [[vortex]] vortices: where their vorticity lies, U's circulation is "
-        << gammaU/depth << " m2/s against the particles' " << gammaHat/depth
-        << " (ratio " << q << "; within 0.25 of 1: held, within 0.25 of 0: added)."
+        << " the [[vortex]] vortices: around the particles, U's circulation is "
+        << gammaU << " m2/s against theirs " << gammaHat
+        << " (ratio " << q << "; within 0.25 of 1: held, within 0.25 of 0: added;"
+        << " vortices whose circulations cancel cannot be told apart)."
         << nl << "    Set [initial] vortex = \"superposed\" (add them to U) or \"in-u\""
         << " (U holds them) in " << configFile(mesh_.time())
         << exit(FatalError);

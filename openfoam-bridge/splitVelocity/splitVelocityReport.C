@@ -180,6 +180,24 @@ void Foam::splitVelocity::report() const
         << ", cells+faces " << phaseTime_[1]
         << ", face sources " << phaseTime_[2] << "; total " << totalLibraryTime_ << " s)"
         << nl << "    active: " << components_.c_str() << endl;
+    // The particle steps within this CFD step (rust_vpm::coupling::substeps): said when
+    // there were several, warned when [substeps] max_count held them short
+    const vpm::Substeps sub = solver().substeps();
+    if (sub.limited)
+    {
+        WarningInFunction
+            << "time " << mesh_.time().timeName() << ": the particles took the most"
+            << " sub-steps allowed, [substeps] max_count = " << label(sub.max_count)
+            << ", and the fastest core still turned " << sub.rotation << " rad in each"
+            << " (max_rotation " << sub.max_rotation << "): their integration is"
+            << " coarser than asked. Raise max_count or shorten deltaT" << endl;
+    }
+    else if (sub.count > 1)
+    {
+        Info<< "splitVelocity: particle sub-steps = " << label(sub.count)
+            << " (the fastest core turns " << sub.rotation << " rad in each, [substeps]"
+            << " max_rotation " << sub.max_rotation << ")" << endl;
+    }
     if (seeding_)
     {
         const vpm::SeedingCounts c =

@@ -15,10 +15,25 @@
 use crate::solver::{create, Solver};
 use std::pin::Pin;
 
-pub use ffi::{MeshSampler, SeedingCounts};
+pub use ffi::{MeshSampler, SeedingCounts, Substeps};
 
 #[cxx::bridge(namespace = "vpm")]
 pub mod ffi {
+    /// The particle steps of the last advance (`Solver::substeps`,
+    /// rust_vpm::coupling::substeps).
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    pub struct Substeps {
+        /// Particle steps in the last CFD step.
+        pub count: usize,
+        /// The fastest core's rotation in one of them (rad).
+        pub rotation: f64,
+        /// `[substeps] max_count` held the count below what `max_rotation` asks.
+        pub limited: bool,
+        /// `[substeps] max_rotation` (rad) and `max_count`, for the log.
+        pub max_rotation: f64,
+        pub max_count: usize,
+    }
+
     /// Seeding counters (`Solver::seeding_counts`).
     #[derive(Debug, Clone, Copy, PartialEq)]
     pub struct SeedingCounts {
@@ -67,6 +82,11 @@ pub mod ffi {
         /// Particles removed so far because they left the mesh.
         fn removed_count(self: &Solver) -> usize;
         fn remesh_count(self: &Solver) -> usize;
+        /// The particle steps of the last advance.
+        fn substeps(self: &Solver) -> Substeps;
+        /// The particles' bounding box and total absolute strength,
+        /// [x_min, y_min, x_max, y_max (m), Σ|Γ| (m²/s)]; empty without particles.
+        fn particle_extent(self: &Solver) -> Vec<f64>;
         /// Total circulation of the particles, sum of Γ (m²/s).
         fn circulation(self: &Solver) -> Result<f64>;
 

@@ -3,6 +3,7 @@
 
 use crate::error::{guard, Error};
 use crate::solver::Solver;
+use crate::bridge::Substeps;
 
 impl Solver {
     /// One line: particle count, σ, spacing and the active components.
@@ -65,6 +66,32 @@ impl Solver {
 
     pub fn remesh_count(&self) -> usize {
         self.coupler.remeshes()
+    }
+
+    pub fn substeps(&self) -> Substeps {
+        let r = self.coupler.substeps();
+        let c = self.coupler.config().substeps;
+        Substeps {
+            count: r.count,
+            rotation: r.rotation,
+            limited: r.limited,
+            max_rotation: c.max_rotation,
+            max_count: c.max_count,
+        }
+    }
+
+    pub fn particle_extent(&self) -> Vec<f64> {
+        let p = self.coupler.particles();
+        if p.is_empty() {
+            return Vec::new();
+        }
+        let (mut b0, mut b1) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for (x, y) in p.x.iter().zip(&p.y) {
+            b0 = [b0[0].min(*x), b0[1].min(*y)];
+            b1 = [b1[0].max(*x), b1[1].max(*y)];
+        }
+        let strength = p.gamma.iter().map(|g| g.abs()).sum();
+        vec![b0[0], b0[1], b1[0], b1[1], strength]
     }
 
     /// Total circulation of the particles, sum of Γ (m²/s): a sum, so under the guard's

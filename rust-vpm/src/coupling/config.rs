@@ -5,6 +5,7 @@
 use crate::config::{parse_checked, Check};
 use crate::coupling::seeding::SeedingConfig;
 use crate::coupling::sources::{SourcesConfig, Switch};
+use crate::coupling::substeps::SubstepsConfig;
 use crate::error::{Result, VpmError};
 use crate::lagrangian::integrate::FreeStreamConfig;
 use crate::lagrangian::remesh::RemeshConfig;
@@ -51,6 +52,9 @@ pub struct CouplingConfig {
     /// `[initial]`: how the `[[vortex]]` particles relate to the case's initial U.
     #[serde(default)]
     pub initial: InitialConfig,
+    /// `[substeps]`: particle steps within one CFD step (the core's rotation per step).
+    #[serde(default)]
+    pub substeps: SubstepsConfig,
 }
 
 /// `[initial]` of a coupled solver.
@@ -152,6 +156,7 @@ impl CouplingConfig {
             fs.check()?;
         }
         self.remesh.check()?;
+        self.substeps.check()?;
         if let Some(sd) = &self.seeding {
             sd.check()?;
         }

@@ -10,10 +10,11 @@ use crate::coupling::config::CouplingConfig;
 use crate::coupling::dip;
 use crate::coupling::sources::ParticleRates;
 use crate::coupling::state::CouplerState;
+use crate::coupling::substeps::SubstepReport;
 use crate::error::{Result, VpmError};
 use crate::lagrangian::diffusion::Diffusion;
 use crate::lagrangian::integrate::{ExternalVelocity, Stepper};
-use crate::lagrangian::remesh::{Lattice, Schedule};
+use crate::lagrangian::remesh::{spin_rate, Lattice, Schedule};
 use crate::lagrangian::vortices::{seed_vortices, Core};
 use crate::particles::Particles;
 use crate::velocity::evaluate::induce_self;
@@ -36,6 +37,8 @@ pub struct Coupler {
     rates: Option<(Vec<f64>, Vec<f64>, Vec<f64>)>,
     /// û_p (m/s) at the current state, from the same call: the next RK4 step's first stage.
     own: Option<(Vec<f64>, Vec<f64>)>,
+    /// The particle steps of the last advance.
+    substeps: SubstepReport,
 }
 
 impl Coupler {
@@ -78,7 +81,18 @@ impl Coupler {
         };
         let lattice = Lattice { origin, h, sigma, drop_below: config.remesh.drop_below };
         let schedule = Schedule::new(config.remesh.rotation);
-        Ok(Coupler { config, particles, stepper, lattice, schedule, remeshes: 0, removed: 0, rates: None, own: None })
+        Ok(Coupler {
+            config,
+            particles,
+            stepper,
+            lattice,
+            schedule,
+            remeshes: 0,
+            removed: 0,
+            rates: None,
+            own: None,
+            substeps: SubstepReport::default(),
+        })
     }
 
     /// The configuration.
@@ -136,19 +150,32 @@ impl Coupler {
                 });
             }
         }
+        // As many particle steps as the fastest core's rotation asks ([`substeps`]), all
+        // with ũ of the CFD step's start.
+        let spin = spin_rate(&self.particles, self.config.fmm.tol)?;
+        let (n, limited) = self.config.substeps.count(spin, dt);
+        let h = dt / n as f64;
+        self.substeps = SubstepReport { count: n, rotation: spin * h, limited };
         // The state has not changed since update_rates, if that came last: reuse its û_p
         // and Γ̇ as the first RK4 stage.
         let (rates, own) = (self.rates.take(), self.own.take());
-        let first = match (&rates, &own) {
-            (Some((_, _, dg)), Some((u, v))) => Some((u.as_slice(), v.as_slice(), dg.as_slice())),
-            _ => None,
-        };
-        self.stepper.step_with_first_stage(&mut self.particles, t, dt, u_tilde, first)?;
-        if self.schedule.after_step(&self.particles, dt, self.config.fmm.tol)? {
-            self.particles = self.lattice.remesh(&self.particles)?;
-            self.remeshes += 1;
+        for k in 0..n {
+            let first = match (&rates, &own, k) {
+                (Some((_, _, dg)), Some((u, v)), 0) => Some((u.as_slice(), v.as_slice(), dg.as_slice())),
+                _ => None,
+            };
+            self.stepper.step_with_first_stage(&mut self.particles, t + k as f64 * h, h, u_tilde, first)?;
+            if self.schedule.after_step(&self.particles, h, self.config.fmm.tol)? {
+                self.particles = self.lattice.remesh(&self.particles)?;
+                self.remeshes += 1;
+            }
         }
         Ok(())
+    }
+
+    /// The particle steps of the last [`Coupler::advance`].
+    pub fn substeps(&self) -> SubstepReport {
+        self.substeps
     }
 
     /// Remeshes so far.
@@ -293,6 +320,38 @@ mod tests {
                 .unwrap();
         let e = Coupler::new(cfg, 0.0, 0.0, true).unwrap_err().to_string();
         assert!(e.contains("needs σ < r_c/√2"), "{e}");
+    }
+
+    /// A core turning ~8 rad in one CFD step (Γ 15, r_c 0.1, Δt 1/30, the convected-vortex
+    /// scene's step for a vortex 30× its own): the default sub-steps ([`crate::coupling::substeps`])
+    /// bring the particles within 1% of r_c of a run converged in the sub-step (0.05 rad),
+    /// where a single RK4 step of 8 rad puts them tens of percent off; one sub-step allowed
+    /// is reported as limited.
+    #[test]
+    fn substeps_keep_a_fast_core_accurate() {
+        let text = CASE
+            .replace("spacing = 0.02", "spacing = 0.03")
+            .replace("gamma = 0.5", "gamma = 15.0")
+            .replace("[free_stream]", "[remesh]\nrotation = 0.0\n[free_stream]");
+        let run = |extra: &str| {
+            let cfg = CouplingConfig::from_toml_str(&format!("{text}{extra}"), Path::new("p")).unwrap();
+            let mut c = Coupler::new(cfg, 0.0, 0.0, false).unwrap();
+            c.advance(0.0, 1.0 / 30.0, &FreeStream { u: 0.0, v: 0.0 }).unwrap();
+            (c.particles().clone(), c.substeps())
+        };
+        let (reference, r) = run("[substeps]\nmax_rotation = 0.05\nmax_count = 4096\n");
+        assert!(r.count > 100 && !r.limited, "{r:?}");
+        let off = |p: &Particles| {
+            let d = (0..p.len()).map(|i| (p.x[i] - reference.x[i]).hypot(p.y[i] - reference.y[i]));
+            d.fold(0.0, f64::max) / 0.1
+        };
+        let (p, r) = run("");
+        assert!(r.count >= 15 && r.rotation <= 0.5 && !r.limited, "{r:?}");
+        let (p1, r1) = run("[substeps]\nmax_count = 1\n");
+        assert!(r1.count == 1 && r1.limited && r1.rotation > 7.0, "{r1:?}");
+        let (e, e1) = (off(&p), off(&p1));
+        assert!(e < 0.01, "default sub-steps: {e:.2e} r_c from the converged positions");
+        assert!(e1 > 0.1, "a single step: only {e1:.2e} r_c off");
     }
 
     /// Convected by a uniform ũ the vortex moves at that speed; removal counts particles.

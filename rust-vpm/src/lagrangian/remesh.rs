@@ -117,19 +117,28 @@ impl Schedule {
         if self.rotation <= 0.0 || p.is_empty() {
             return Ok(false);
         }
-        // The fastest spin is where the strength is densest: ω̂ at the 16 strongest particles.
-        let mut strongest: Vec<usize> = (0..p.len()).collect();
-        let k = strongest.len().min(16);
-        strongest.select_nth_unstable_by(k - 1, |&a, &b| p.gamma[b].abs().total_cmp(&p.gamma[a].abs()));
-        let (tx, ty): (Vec<f64>, Vec<f64>) = strongest[..k].iter().map(|&i| (p.x[i], p.y[i])).unzip();
-        let w = crate::lagrangian::vorticity::vorticity_at(p, &tx, &ty, tol)?;
-        self.turned += 0.5 * w.iter().fold(0.0f64, |m, w| m.max(w.abs())) * dt;
+        self.turned += spin_rate(p, tol)? * dt;
         if self.turned >= self.rotation {
             self.turned = 0.0;
             return Ok(true);
         }
         Ok(false)
     }
+}
+
+/// The fastest rotation rate of the particles (rad/s): half the largest |ω̂|, sampled at the
+/// 16 strongest particles, where the strength is densest (a core turns at ω/2). `tol` is the
+/// cutoff of the ω̂ sum. Zero without particles.
+pub fn spin_rate(p: &Particles, tol: f64) -> Result<f64> {
+    if p.is_empty() {
+        return Ok(0.0);
+    }
+    let mut strongest: Vec<usize> = (0..p.len()).collect();
+    let k = strongest.len().min(16);
+    strongest.select_nth_unstable_by(k - 1, |&a, &b| p.gamma[b].abs().total_cmp(&p.gamma[a].abs()));
+    let (tx, ty): (Vec<f64>, Vec<f64>) = strongest[..k].iter().map(|&i| (p.x[i], p.y[i])).unzip();
+    let w = crate::lagrangian::vorticity::vorticity_at(p, &tx, &ty, tol)?;
+    Ok(0.5 * w.iter().fold(0.0f64, |m, w| m.max(w.abs())))
 }
 
 fn one_radian() -> f64 {
