@@ -326,6 +326,11 @@ class splitVelocity
             void seedingReference();
 
 
+        // Writing (splitVelocityReport.C)
+
+            //- The mark of a time being written: timePath/uniform/vpmWriting
+            static fileName writingMark(const fileName& timePath);
+
         // The library (splitVelocity.C)
 
             //- The particle solver (the object must be active)
@@ -560,6 +565,13 @@ public:
 
     // Member Functions
 
+        //- Before the fields are read: stop unless the start time of a coupled run
+        //  (one with vpmProperties.toml) was written completely (beginWrite's mark gone;
+        //  particles beside a coupled solver's Utilde), naming the latest complete
+        //  earlier time
+        static void checkStartWritten(const Time& runTime);
+
+
         // Access
 
             //- Is the coupling on?
@@ -770,8 +782,12 @@ public:
             //- The per-step health check of U, Utilde, p (and rho)
             void checkHealth() const;
 
+            //- At a write time, before runTime.write(): mark the time incomplete
+            //  (uniform/vpmWriting) until write() has written the particles
+            void beginWrite() const;
+
             //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write
-            //  times
+            //  times, then remove beginWrite's mark
             void write();
 
             //- One log line per step: particles, max|u^|, time in the library

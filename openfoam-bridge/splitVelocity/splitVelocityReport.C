@@ -7,6 +7,7 @@
 
 #include "splitVelocity.H"
 #include "emptyFvPatchFields.H"
+#include "OFstream.H"
 #include <cmath>
 #include <vector>
 
@@ -106,6 +107,79 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::vorticity() const
 }
 
 
+Foam::fileName Foam::splitVelocity::writingMark(const fileName& timePath)
+{
+    return timePath/"uniform"/"vpmWriting";
+}
+
+
+void Foam::splitVelocity::checkStartWritten(const Time& runTime)
+{
+    // The start time must have been written completely: beginWrite's mark gone (the
+    // particles and the state were written after the fields), and, if a coupled solver
+    // wrote its fields (Utilde), its particles with them. Before any field is read, so
+    // that a partial time gets this message rather than a missing field's; only for a
+    // coupled run (with vpmProperties.toml)
+    if (!isFile(configFile(runTime)))
+    {
+        return;
+    }
+    const fileName mark(writingMark(runTime.timePath()));
+    const fileName particles(runTime.timePath()/"uniform"/"vpmParticles.csv");
+    const bool marked = isFile(mark);
+    const bool orphan =
+        !marked && isFile(runTime.timePath()/"Utilde") && !isFile(particles);
+    if (!marked && !orphan)
+    {
+        return;
+    }
+    // The latest earlier time that is complete, for the message
+    word previous("none");
+    for (const instant& t : runTime.times())
+    {
+        const fileName dir(runTime.path()/t.name());
+        if
+        (
+            t.value() < runTime.value() - 0.5*runTime.deltaTValue()
+         && !isFile(writingMark(dir))
+         && (isFile(dir/"uniform"/"vpmParticles.csv") || !isFile(dir/"Utilde"))
+        )
+        {
+            previous = t.name();
+        }
+    }
+    FatalErrorInFunction
+        << "time " << runTime.timeName() << " was not completely written: "
+        << (marked
+            ? mark + " is still there (the run stopped while writing this time:"
+              " its fields or particles may be partial)"
+            : "it has Utilde (written by a coupled solver) but no " + particles
+              + " (written with [output] particles = false, or stopped before them)")
+        << ". Restart from an earlier time (the latest complete one: " << previous
+        << "), e.g. remove " << runTime.timePath() << exit(FatalError);
+}
+
+
+void Foam::splitVelocity::beginWrite() const
+{
+    if (!active() || !mesh_.time().writeTime())
+    {
+        return;
+    }
+    const fileName mark(writingMark(mesh_.time().timePath()));
+    mkDir(mark.path());
+    OFstream os(mark);
+    os  << "// Written by splitVelocity::beginWrite before this time's fields and removed"
+        << " after its particles: a time that still has it was not completely written"
+        << endl;
+    if (!os.good())
+    {
+        FatalErrorInFunction
+            << "cannot write " << mark << exit(FatalError);
+    }
+}
+
+
 void Foam::splitVelocity::write()
 {
     if (!active() || !mesh_.time().writeTime())
@@ -122,14 +196,14 @@ void Foam::splitVelocity::write()
 
     Info<< "splitVelocity: evaluated since the start: "
         << std::string(solver().counters()).c_str() << endl;
-    if (!particleOutput_)
-    {
-        return;
-    }
     const fileName dir(mesh_.time().timePath()/"uniform");
-    mkDir(dir);
-    call("write particles", [&]{ solver().write_particles(dir/"vpmParticles.csv"); });
-    call("write state", [&]{ solver().write_state(dir/"vpmState.toml"); });
+    if (particleOutput_)
+    {
+        mkDir(dir);
+        call("write particles", [&]{ solver().write_particles(dir/"vpmParticles.csv"); });
+        call("write state", [&]{ solver().write_state(dir/"vpmState.toml"); });
+    }
+    rm(writingMark(mesh_.time().timePath()));
 }
 
 

@@ -72,6 +72,8 @@ int main(int argc, char *argv[])
     #include "addCheckCaseOptions.H"
     #include "setRootCaseLists.H"
     #include "createTime.H"
+    // Split velocity: not from a time a coupled run left half-written
+    splitVelocity::checkStartWritten(runTime);
     #include "createDynamicFvMesh.H"
     #include "createDyMControls.H"
     #include "initContinuityErrs.H"
@@ -212,6 +214,9 @@ int main(int argc, char *argv[])
         vpm.seed();
         vpm.report();
 
+        // Split velocity: a time's fields and particles are marked incomplete until
+        // both are written, so that a run killed meanwhile is not restarted from it
+        vpm.beginWrite();
         runTime.write();
         vpm.write();
 
