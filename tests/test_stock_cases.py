@@ -237,7 +237,10 @@ class InitialVortex(unittest.TestCase):
 
     def test_a_vortex_in_u_is_not_added_twice(self):
         text = read(os.path.join(self.scene, "log.vpmPisoFoam"))
-        self.assertRegex(text, r"\[initial\] vortex = \"auto\": .*ratio 0\.9\d*\): the case's U holds")
+        m = re.search(r"\[initial\] vortex = \"auto\": around the particles, U's circulation is "
+                      r"\S+ m2/s against theirs \S+ \(ratio (\S+)\): the case's U holds", text)
+        self.assertTrue(m, "auto found the vortex in U")
+        self.assertAlmostEqual(float(m.group(1)), 1.0, delta=0.05)
 
     def test_a_vortex_on_a_uniform_flow_is_superposed(self):
         run, text = self.start("superposed", uniform_u=True)

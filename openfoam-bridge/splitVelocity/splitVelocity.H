@@ -175,6 +175,11 @@ class splitVelocity
         //- The active components, for the log
         std::string components_;
 
+        //- The entries inheritNumerics gave Utilde ("divSchemes/div(phi,Utilde)",
+        //  "solvers/Utilde"...), and whether it has run
+        List<string> numericsTaken_;
+        bool numericsChecked_ = false;
+
         //- Cell search for the particle sampler
         autoPtr<meshSearch> search_;
 
@@ -285,8 +290,11 @@ class splitVelocity
 
             //- Utilde's schemes, solvers and relaxation factors from U's where the
             //  case gives none (splitVelocityNumerics.C); again at each step if the
-            //  dictionaries were re-read
+            //  dictionaries were re-read (numericsInherited false)
             void inheritNumerics();
+
+            //- Whether every entry inheritNumerics took is still there
+            bool numericsInherited() const;
 
             //- u~ (read on a restart from a time this solver wrote), u^, phi^ and
             //  the face force

@@ -184,8 +184,42 @@ void inheritFields
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
+bool Foam::splitVelocity::numericsInherited() const
+{
+    // Each entry taken is still in the dictionaries (a re-read drops them all): a few
+    // literal lookups, every step, instead of inheritNumerics' copies
+    for (const string& where : numericsTaken_)
+    {
+        const bool schemes = where.find("Schemes/") != string::npos;
+        const dictionary* d = schemes ? &mesh_.schemesDict() : &mesh_.solutionDict();
+        const std::string path(where);
+        size_t i = 0;
+        for (size_t j = path.find('/'); j != std::string::npos; j = path.find('/', i))
+        {
+            const word sub(path.substr(i, j - i));
+            if (!d->isDict(sub, keyType::LITERAL))
+            {
+                return false;
+            }
+            d = &d->subDict(sub, keyType::LITERAL);
+            i = j + 1;
+        }
+        if (!d->found(word(path.substr(i), false), keyType::LITERAL))
+        {
+            return false;
+        }
+    }
+    return true;
+}
+
+
 void Foam::splitVelocity::inheritNumerics()
 {
+    if (numericsChecked_ && numericsInherited())
+    {
+        return;
+    }
+    numericsChecked_ = true;
     const word& U = U_.name();
     const word Ut("Utilde");
     fvMesh& mesh = const_cast<fvMesh&>(mesh_);
@@ -231,6 +265,7 @@ void Foam::splitVelocity::inheritNumerics()
             (static_cast<solution&>(mesh).*get(solutionRead()))(d);
         }
     }
+    numericsTaken_ = taken;
     if (taken.size())
     {
         Info<< "splitVelocity: " << Ut << " takes " << U << "'s numerics where the case"
