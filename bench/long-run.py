@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """A long coupled run (issue 22, part 4): vpmPisoFoam for STEPS steps (default 20,000) on
 the convected-vortex mesh (h = 0.1, dt = 1/30 s), with the vortex held in place: no free
-stream (the inlet a slip wall like the top and bottom, the outlet at fixed pressure), the
-Lamb-Oseen core of
+stream: a closed box, the inlet and the outlet slip walls like the top and bottom, the
+pressure fixed at a reference cell), the Lamb-Oseen core of
 the scene (Gamma 0.5 m2/s, r_c 0.1 m) at the centre of the channel, added to a flow at rest
 by [initial] vortex = "superposed", and nu = 1e-6 m2/s (the core widens by 1.3% over the
 run, so the particle count has little reason to change). Every SAMPLE steps it records the
@@ -80,8 +80,23 @@ def prepare(tmp, steps):
     text = re.sub(r"internalField\s+nonuniform.*?\)\s*;", "internalField   uniform (0 0 0);", text,
                   flags=re.S)
     text = re.sub(r"internalField\s+uniform\s*\([^)]*\)\s*;", "internalField   uniform (0 0 0);", text)
-    text = re.sub(r"(inlet\s*\{).*?(\n    \})", r"\1\n        type            slip;\2", text,
-                  count=1, flags=re.S)
+    for patch in ("inlet", "outlet"):
+        text = re.sub(r"(%s\s*\{).*?(\n    \})" % patch, r"\1\n        type            slip;\2",
+                      text, count=1, flags=re.S)
+    with open(path, "w") as f:
+        f.write(text)
+    # a closed box: the pressure fixed by a reference cell instead of the outlet
+    path = os.path.join(run, "0", "p")
+    with open(path) as f:
+        text = f.read()
+    text = re.sub(r"(outlet\s*\{).*?(\n    \})", r"\1\n        type            zeroGradient;\2",
+                  text, count=1, flags=re.S)
+    with open(path, "w") as f:
+        f.write(text)
+    path = os.path.join(run, "system", "fvSolution")
+    with open(path) as f:
+        text = f.read()
+    text = text.replace("nNonOrthogonalCorrectors 0;", "nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;")
     with open(path, "w") as f:
         f.write(text)
     ofcase.write_file(run, "constant/vpmProperties.toml", TOML)
