@@ -428,6 +428,11 @@ class splitVelocity
             //  and gradient with u~_ref = u_ref - u^_b
             void constrainUtilde();
 
+            //- On a mixed or directionMixed patch: u~ takes u's fraction and
+            //  gradient, with u~_ref = u_ref - u^_b
+            template<class MixedPatch>
+            void followMixed(const label patchi);
+
             //- Set phi~ on slip and symmetry patches to -phi^ (zero total normal flux)
             void constrainFlux(surfaceScalarField& phiHbyA) const;
 

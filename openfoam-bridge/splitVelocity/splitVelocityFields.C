@@ -321,6 +321,18 @@ Foam::wordList Foam::splitVelocity::UtildePatchTypes()
 }
 
 
+template<class MixedPatch>
+void Foam::splitVelocity::followMixed(const label patchi)
+{
+    const MixedPatch& Up = refCast<const MixedPatch>(U_.boundaryField()[patchi]);
+    MixedPatch& Utp = refCast<MixedPatch>(UtildePtr_->boundaryFieldRef()[patchi]);
+    Utp.refValue() = Up.refValue() - UhatPtr_().boundaryField()[patchi];
+    Utp.refGrad() = Up.refGrad();
+    Utp.valueFraction() = Up.valueFraction();
+    Utp.evaluate();
+}
+
+
 void Foam::splitVelocity::constrainUtilde()
 {
     volVectorField& Ut = *UtildePtr_;
@@ -337,25 +349,11 @@ void Foam::splitVelocity::constrainUtilde()
     // patches (the gradient of u^ across the face is not added)
     for (const label patchi : mixedPatches_)
     {
-        const mixedFvPatchVectorField& Up =
-            refCast<const mixedFvPatchVectorField>(U_.boundaryField()[patchi]);
-        mixedFvPatchVectorField& Utp =
-            refCast<mixedFvPatchVectorField>(Ut.boundaryFieldRef()[patchi]);
-        Utp.refValue() = Up.refValue() - Uhatb[patchi];
-        Utp.refGrad() = Up.refGrad();
-        Utp.valueFraction() = Up.valueFraction();
-        Utp.evaluate();
+        followMixed<mixedFvPatchVectorField>(patchi);
     }
     for (const label patchi : directionMixedPatches_)
     {
-        const directionMixedFvPatchVectorField& Up =
-            refCast<const directionMixedFvPatchVectorField>(U_.boundaryField()[patchi]);
-        directionMixedFvPatchVectorField& Utp =
-            refCast<directionMixedFvPatchVectorField>(Ut.boundaryFieldRef()[patchi]);
-        Utp.refValue() = Up.refValue() - Uhatb[patchi];
-        Utp.refGrad() = Up.refGrad();
-        Utp.valueFraction() = Up.valueFraction();
-        Utp.evaluate();
+        followMixed<directionMixedFvPatchVectorField>(patchi);
     }
 }
 
