@@ -118,6 +118,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
     a = ap.parse_args()
     started = datetime.datetime.now(datetime.timezone.utc)
+    commit = ofcase_commit()  # of the start: the solver on PATH is the one built then
     tmp = tempfile.mkdtemp(prefix="vpm-long-run-")
     try:
         run = prepare(tmp, a.steps)
@@ -175,9 +176,9 @@ def main():
         f"# Long coupled run: {last['step']:,} steps of vpmPisoFoam",
         "",
         f"`bench/long-run.py --steps {a.steps} --sample {a.sample}`, "
-        f"{started:%Y-%m-%d %H:%M}–{finished:%H:%M} UTC, commit {ofcase_commit()}: the convected-vortex "
-        "mesh (4,000 cells, dt = 1/30 s) with the scene's core held at rest (no free stream, "
-        "nu = 1e-6 m2/s; the module notes of the script). One sample every "
+        f"{started:%Y-%m-%d %H:%M}–{finished:%H:%M} UTC, commit {commit} (at the start): the convected-vortex "
+        "mesh (4,000 cells, dt = 1/30 s) with the scene's core held at rest in a closed slip box "
+        "(nu = 1e-6 m2/s; the script's docstring). One sample every "
         f"{a.sample} steps: the solver's resident memory, the log's invariants and the library's "
         "mean time per step over the samples' window.",
         "",
