@@ -22,11 +22,19 @@ def verdicts(scene):
     """One comparison per coupled variant: dicts with the variant, curve.compare's result
     and the sentence that says where it lies."""
     key, lab = scene.primary, scene.primary_label
-    stock = [(v["wall_s"], v[key]) for v in scene.stock()]
-    by_point = {(v["wall_s"], v[key]): v["name"] for v in scene.stock()}
-    on_curve = [v["name"] for v in scene.stock() if v["wall_s"] is not None and v[key] is not None]
     out = []
     for v in scene.coupled():
+        # the curve of the stock runs of the coupled run's own Allrun, when runs.csv says
+        # which (a scene that runs two models, the BVI's Euler and RANS, runs them apart);
+        # all stock runs otherwise, and then a mixed curve is refused below
+        stock_runs = scene.stock()
+        if scene.provenance:
+            own = [s for s in stock_runs if provenance.same_run(scene.provenance, [v["name"], s["name"]])]
+            if own:
+                stock_runs = own
+        stock = [(s["wall_s"], s[key]) for s in stock_runs]
+        by_point = {(s["wall_s"], s[key]): s["name"] for s in stock_runs}
+        on_curve = [s["name"] for s in stock_runs if s["wall_s"] is not None and s[key] is not None]
         c = curve.compare(stock, v["wall_s"], v[key])
         w, e = v["wall_s"], v[key]
         pt = f"**{v['name']}** ({lab} {_f(e)} in {_wall(w)})"

@@ -102,6 +102,14 @@ def md_numbers(path, pattern):
     return [float(x) for x in re.findall(pattern, Data.text(path))]
 
 
+def cl_at(variant, xv):
+    """C_l of the variant at X_v = xv (the BVI's lift.csv)."""
+    for r in Data.rows("cases/bvi-naca0012/lift.csv"):
+        if math.isclose(float(r["X_v"]), xv, abs_tol=1e-9) and r["Cl_" + variant]:
+            return float(r["Cl_" + variant])
+    raise KeyError(f"lift.csv: no C_l of {variant} at X_v = {xv}")
+
+
 def lift_diff(variant, against="stock-fine", lo=-2.0, hi=2.0):
     """(the largest |C_l − C_l(against)| for X_v in [lo, hi] with its sign, its X_v), from
     the BVI's lift.csv."""
@@ -163,10 +171,10 @@ ALLMD = "bench/results/2026-12-13.md"
 BENCH_LARGE = ("vpm bench --sizes 1e6,1e4:1e6", "2026-12-13")
 BENCH_ALL = ("bench/run.sh --tols 1e-3,1e-5,1e-6,1e-9", "2026-12-13")
 
-CHANNEL = ["stock-h0.1", "stock-h0.05", "stock-h0.025", "vpm-h0.1", "vpm-h0.05"]
+CHANNEL = ["stock-h0.1", "stock-h0.05", "stock-h0.025", "vpm-h0.1", "vpm-h0.1-dt4", "vpm-h0.05"]
 INVISCID = ["stock-coarse", "stock-fine", "vpm-coarse", "vpm-coarse-dt2", "stock-coarseup",
             "vpm-coarseup"]
-RANS = ["rans-stock-coarse", "rans-vpm-coarse"]
+RANS = ["rans-stock-coarse", "rans-stock-fine", "rans-vpm-coarse"]
 NACA_VARIANTS = ["stock-coarse", "stock-fine", "vpm-coarse", "vpm-coarse-every2"]
 
 
@@ -176,6 +184,13 @@ def at5(column, variant):
 
 def cc_last(column, variant):
     return lambda: last_t(CC, column, variant)
+
+
+def wall_ratio(path, num, den, t=None):
+    """wall_s of num over wall_s of den (the channel scenes: the same for every t)."""
+    if t is None:
+        return lambda: last_t(path, "wall_s", num) / last_t(path, "wall_s", den)
+    return lambda: col(path, "wall_s", variant=num, t=t) / col(path, "wall_s", variant=den, t=t)
 
 
 def cells_peak(variant):
@@ -254,17 +269,34 @@ FIGURES = [
         variants=["stock-coarse", "stock-fine"], ratio=True),
     fig("README.md", "as close to fine's (0.0196 in {v} s)", BVI,
         lambda: col(BVI, "wall_s", variant="stock-coarse"), variants=["stock-coarse"]),
-    fig("README.md", "coupled\n    coarseup ({v} in 55.6 s) lies above it", BVI,
+    fig("README.md", "coupled coarseup ({v} in 55.6 s) is slower", BVI,
         lambda: col(BVI, "max_dcl_err", variant="vpm-coarseup"), variants=INVISCID, ratio=True),
-    fig("README.md", "coarseup (0.0198 in {v} s) lies above it", BVI,
+    fig("README.md", "coarseup (0.0198 in {v} s) is slower", BVI,
         lambda: col(BVI, "wall_s", variant="vpm-coarseup"), variants=INVISCID, ratio=True),
+    fig("README.md", "(`vpm-coarse-dt2`, the paper's protocol) it is within {v}, 4.93×", BVI,
+        lambda: col(BVI, "max_dcl_err", variant="vpm-coarse-dt2"),
+        variants=["vpm-coarse-dt2", "stock-fine"], ratio=True),
+    fig("README.md", "it is within 0.0178, {v}× faster", BVI,
+        lambda: col(BVI, "speedup", variant="vpm-coarse-dt2"),
+        variants=["vpm-coarse-dt2", "stock-fine"], ratio=True),
     fig("README.md", "coupled coarse is closer to fine ({v})", BVI,
         lambda: col(BVI, "max_dcl_err", variant="vpm-coarse"), variants=["vpm-coarse", "stock-fine"], ratio=True),
     fig("README.md", "but takes {v}× stock coarse's wall on the same mesh", BVI,
         lambda: col(BVI, "wall_s", variant="vpm-coarse") / col(BVI, "wall_s", variant="stock-coarse"),
         variants=["vpm-coarse", "stock-coarse"], ratio=True),
-    fig("README.md", "coupled run completes in {v} s", BVI,
-        lambda: col(BVI, "wall_s", variant="rans-vpm-coarse"), variants=["rans-vpm-coarse"]),
+    fig("README.md", "keeps the vortex ({v} of its circulation at X_v = −2.5", BVI,
+        lambda: field(BVI, "kept_circulation", "X_v -2.50", "rans-vpm-coarse"), variants=["rans-vpm-coarse"]),
+    fig("README.md", "at X_v = −2.5, rans-stock-coarse {v}) but", BVI,
+        lambda: field(BVI, "kept_circulation", "X_v -2.50", "rans-stock-coarse"), variants=["rans-stock-coarse"]),
+    fig("README.md", "not the lift, within {v} of rans-stock-fine", BVI,
+        lambda: col(BVI, "max_dcl_err", variant="rans-vpm-coarse"), variants=RANS, ratio=True),
+    fig("README.md", "of rans-stock-fine against rans-stock-coarse's {v}.", BVI,
+        lambda: col(BVI, "max_dcl_err", variant="rans-stock-coarse"), variants=RANS, ratio=True),
+    fig("README.md", "it is {v}× faster than rans-stock-fine", BVI,
+        lambda: col(BVI, "speedup", variant="rans-vpm-coarse"), variants=RANS, ratio=True),
+    fig("README.md", "and takes {v}× rans-stock-coarse's wall", BVI,
+        lambda: col(BVI, "wall_s", variant="rans-vpm-coarse") / col(BVI, "wall_s", variant="rans-stock-coarse"),
+        variants=RANS, ratio=True),
 
     # README.md: the convected vortex
     fig("README.md", "The coupled run holds L2 ≤ {v} and peak", CV,
@@ -278,14 +310,33 @@ FIGURES = [
     fig("README.md", "In this run it costs {v}× stock on the same mesh", CV,
         lambda: col(CV, "wall_s", variant="vpm-h0.1", t=5) / col(CV, "wall_s", variant="stock-h0.1", t=5),
         variants=["vpm-h0.1", "stock-h0.1"], ratio=True),
-    fig("README.md", "has L2 {v} in 82 s", CV, at5("l2_error", "stock-h0.025"),
+    fig("README.md", "has L2 {v} in 52 s", CV, at5("l2_error", "stock-h0.025"),
         variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
     fig("README.md", "has L2 0.34 in {v} s", CV, at5("wall_s", "stock-h0.025"),
         variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
+    fig("README.md", "the coupled coarse run is {v}× faster at its own step (h/3)", CV,
+        wall_ratio(CV, "stock-h0.025", "vpm-h0.1", t=5), variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
+    fig("README.md", "and {v}× faster at stock h = 0.025's step (h/12,", CV,
+        wall_ratio(CV, "stock-h0.025", "vpm-h0.1-dt4", t=5),
+        variants=["stock-h0.025", "vpm-h0.1-dt4"], ratio=True),
+    fig("README.md", "where its L2 is {v}: the smaller step does not lower it", CV,
+        at5("l2_error", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
 
     # README.md: the compressible vortex
     fig("README.md", "after 50 core radii\nis met ({v})", CC, cc_last("l2_error", "vpm-h0.1"),
         variants=["vpm-h0.1"]),
+    fig("README.md", "Against stock's best, h = 0.025 (L2 {v} in 111 s)", CC,
+        cc_last("l2_error", "stock-h0.025"), variants=["stock-h0.025"]),
+    fig("README.md", "h = 0.025 (L2 0.32 in {v} s), the coupled", CC,
+        cc_last("wall_s", "stock-h0.025"), variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
+    fig("README.md", "the coupled coarse run is {v}× faster at its own step (h/(3 U∞))", CC,
+        wall_ratio(CC, "stock-h0.025", "vpm-h0.1"), variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
+    fig("README.md", "and {v}× faster at stock h = 0.025's step (the paper's protocol)", CC,
+        wall_ratio(CC, "stock-h0.025", "vpm-h0.1-dt4"), variants=["stock-h0.025", "vpm-h0.1-dt4"], ratio=True),
+    fig("README.md", "where its L2 is {v}. On the same mesh", CC,
+        cc_last("l2_error", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4"]),
+    fig("README.md", "On the same mesh it costs {v}× stock's wall", CC,
+        wall_ratio(CC, "vpm-h0.1", "stock-h0.1"), variants=["vpm-h0.1", "stock-h0.1"], ratio=True),
     fig("README.md", "mass balance is {v} of what entered coupled", EVB,
         lambda: col(EVB, "mass_max", variant="vpm-h0.1"), variants=["vpm-h0.1", "stock-h0.1"], ratio=True),
     fig("README.md", "of what entered coupled against {v} stock, its energy", EVB,
@@ -315,11 +366,11 @@ FIGURES = [
         lambda: md(ALLMD, r"Direct path, with gradient: best ([\d.e]+) interactions"), run=BENCH_ALL),
 
     # cases/convected-vortex/README.md
-    fig("cases/convected-vortex/README.md", "L2 error at t = 5 is {v} in 4.2 s", CV,
+    fig("cases/convected-vortex/README.md", "L2 error at t = 5 is {v} in 2.0 s", CV,
         at5("l2_error", "vpm-h0.1"), variants=["vpm-h0.1"]),
     fig("cases/convected-vortex/README.md", "L2 error at t = 5 is 0.014 in {v} s", CV,
         at5("wall_s", "vpm-h0.1"), variants=["vpm-h0.1"]),
-    fig("cases/convected-vortex/README.md", "(64,000 cells), has {v} in 81.9 s", CV,
+    fig("cases/convected-vortex/README.md", "(64,000 cells), has {v} in 52.1 s", CV,
         at5("l2_error", "stock-h0.025"), variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
     fig("cases/convected-vortex/README.md", "has 0.339 in {v} s.", CV,
         at5("wall_s", "stock-h0.025"), variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
@@ -330,6 +381,17 @@ FIGURES = [
         variants=["vpm-h0.1", "stock-h0.1"], ratio=True),
     fig("cases/convected-vortex/README.md", "s against {v} s). The", CV, at5("wall_s", "stock-h0.1"),
         variants=["vpm-h0.1", "stock-h0.1"], ratio=True),
+    fig("cases/convected-vortex/README.md", "step (h/3, `vpm-h0.1`) {v}×, with L2", CV,
+        wall_ratio(CV, "stock-h0.025", "vpm-h0.1", t=5), variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
+    fig("cases/convected-vortex/README.md", "26.1×, with L2 {v} at t = 5; at stock", CV,
+        at5("l2_error", "vpm-h0.1"), variants=["vpm-h0.1"]),
+    fig("cases/convected-vortex/README.md", "`vpm-h0.1-dt4`, the paper's protocol) {v}×, with L2", CV,
+        wall_ratio(CV, "stock-h0.025", "vpm-h0.1-dt4", t=5),
+        variants=["stock-h0.025", "vpm-h0.1-dt4"], ratio=True),
+    fig("cases/convected-vortex/README.md", "8.7×, with L2 {v} at t = 5 (6.0 s)", CV,
+        at5("l2_error", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4"]),
+    fig("cases/convected-vortex/README.md", "with L2 0.020 at t = 5 ({v} s). The", CV,
+        at5("wall_s", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4"]),
     fig("cases/convected-vortex/README.md", "coupled error ({v} at t = 5 on h = 0.05)", CV,
         at5("l2_error", "vpm-h0.05"), variants=["vpm-h0.05"]),
 
@@ -345,12 +407,37 @@ FIGURES = [
           variants=["vpm-h0.1"])
       for k, phrase in enumerate(["its L2 is {v}, 0.0067", "0.0065, {v}, 0.0097",
                                   "0.0067, {v}, 0.014.", "0.0097, {v}.\n"])],
-    fig("cases/compressible-vortex/README.md", "It has 1/{v} of the error of stock", CC,
+    fig("cases/compressible-vortex/README.md", "it has 1/{v} of the error of stock in", CC,
         lambda: last_t(CC, "l2_error", "stock-h0.025") / last_t(CC, "l2_error", "vpm-h0.1"),
         variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
     fig("cases/compressible-vortex/README.md", "in 1/{v} of its time", CC,
         lambda: last_t(CC, "wall_s", "stock-h0.025") / last_t(CC, "wall_s", "vpm-h0.1"),
         variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "of its time ({v}× faster)", CC,
+        wall_ratio(CC, "stock-h0.025", "vpm-h0.1"), variants=["stock-h0.025", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "it has 1/{v} of stock's error", CC,
+        lambda: last_t(CC, "l2_error", "stock-h0.025") / last_t(CC, "l2_error", "vpm-h0.1-dt4"),
+        variants=["stock-h0.025", "vpm-h0.1-dt4"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "of stock's error (L2 {v}) and is", CC,
+        cc_last("l2_error", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4"]),
+    fig("cases/compressible-vortex/README.md", "and is {v}× faster.", CC,
+        wall_ratio(CC, "stock-h0.025", "vpm-h0.1-dt4"), variants=["stock-h0.025", "vpm-h0.1-dt4"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "lowers the coupled error, L2 {v} against", CC,
+        cc_last("l2_error", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "L2 0.0063 against {v} and T dip", CC,
+        cc_last("l2_error", "vpm-h0.1"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "and T dip {v} against 1.087", CC,
+        cc_last("tdip_ratio", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "T dip 1.011 against {v}, for", CC,
+        cc_last("tdip_ratio", "vpm-h0.1"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "for {v}× the wall", CC,
+        wall_ratio(CC, "vpm-h0.1-dt4", "vpm-h0.1"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "the wall ({v} s against 6.4 s)", CC,
+        cc_last("wall_s", "vpm-h0.1-dt4"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "(22.8 s against {v} s)", CC,
+        cc_last("wall_s", "vpm-h0.1"), variants=["vpm-h0.1-dt4", "vpm-h0.1"], ratio=True),
+    fig("cases/compressible-vortex/README.md", "coupled run's wall is {v}× stock's in this run", CC,
+        wall_ratio(CC, "vpm-h0.1", "stock-h0.1"), variants=["vpm-h0.1", "stock-h0.1"], ratio=True),
     fig("cases/compressible-vortex/README.md", "Stock's T dip is {v}–", CC,
         lambda: min(last_t(CC, "tdip_ratio", v) for v in CHANNEL[:3]), variants=CHANNEL[:3]),
     fig("cases/compressible-vortex/README.md", "Stock's T dip is 0.19–{v} of", CC,
@@ -421,12 +508,12 @@ FIGURES = [
     *[fig("cases/bvi-naca0012/README.md", phrase, BVIMD,
           (lambda row=row, c=c: -md(BVIMD, r"\| %s \|(?:[^|\n]*\|){%d} \([^)]*\) \[([−+-][\d.]+)\]" % (row, c))),
           variants=[v, "stock-fine"], ratio=True)
-      for phrase, row, c, v in [("stock fine's vortex (`results.md`, vortex-centre table): {v},", "-2.50", 5, "vpm-coarse"),
-                                ("table): 0.005,\n{v} and", "0.00", 5, "vpm-coarse"),
-                                ("0.010 and {v} c at X_v", "2.50", 5, "vpm-coarse"),
-                                ("and {v}, 0.017, 0.014 c on", "-2.50", 7, "vpm-coarseup"),
-                                ("and 0.006, {v}, 0.014 c on", "0.00", 7, "vpm-coarseup"),
-                                ("and 0.006, 0.017, {v} c on", "2.50", 7, "vpm-coarseup")]],
+      for phrase, row, c, v in [("stock fine's vortex (`results.md`, vortex-centre table): {v},", "-2.50", 6, "vpm-coarse"),
+                                ("table): 0.005,\n{v} and", "0.00", 6, "vpm-coarse"),
+                                ("0.010 and {v} c at X_v", "2.50", 6, "vpm-coarse"),
+                                ("and {v}, 0.017, 0.014 c on", "-2.50", 8, "vpm-coarseup"),
+                                ("and 0.006, {v}, 0.014 c on", "0.00", 8, "vpm-coarseup"),
+                                ("and 0.006, 0.017, {v} c on", "2.50", 8, "vpm-coarseup")]],
     fig("cases/bvi-naca0012/README.md", "largest error at stock's step, {v}–3.29", BVI,
         lambda: field(BVI, "vorticity_error_xv0", "max", "vpm-coarseup"), variants=["vpm-coarseup"]),
     fig("cases/bvi-naca0012/README.md", "at stock's step, 3.03–{v} (12", BVI,
@@ -440,10 +527,10 @@ FIGURES = [
     fig("cases/bvi-naca0012/README.md", "it is 4.30 ({v}% of that peak)", BVI,
         lambda: 100 * field(BVI, "vorticity_error_xv0", "max", "vpm-coarse-dt2") / 25.46, variants=["vpm-coarse-dt2"]),
     fig("cases/bvi-naca0012/README.md", "is {v}–0.017 c behind stock fine's there", BVIMD,
-        lambda: -md(BVIMD, r"\| 0.00 \|(?:[^|\n]*\|){5} \([^)]*\) \[([−+-][\d.]+)\]"),
+        lambda: -md(BVIMD, r"\| 0.00 \|(?:[^|\n]*\|){6} \([^)]*\) \[([−+-][\d.]+)\]"),
         variants=["vpm-coarse", "stock-fine"], ratio=True),
     fig("cases/bvi-naca0012/README.md", "is 0.010–{v} c behind stock fine's there", BVIMD,
-        lambda: -md(BVIMD, r"\| 0.00 \|(?:[^|\n]*\|){7} \([^)]*\) \[([−+-][\d.]+)\]"),
+        lambda: -md(BVIMD, r"\| 0.00 \|(?:[^|\n]*\|){8} \([^)]*\) \[([−+-][\d.]+)\]"),
         variants=["vpm-coarseup", "stock-fine"], ratio=True),
     fig("cases/bvi-naca0012/README.md", "**met on both meshes**,\n{v} (coarse)", BVI,
         lambda: col(BVI, "max_dcl_err", variant="vpm-coarse"), variants=["vpm-coarse", "stock-fine"], ratio=True),
@@ -465,6 +552,10 @@ FIGURES = [
         lambda: lift_diff("vpm-coarseup")[1], variants=["vpm-coarseup", "stock-fine"]),
     fig("cases/bvi-naca0012/README.md", "The margin is\n{v}:", BVI,
         lambda: 0.02 - col(BVI, "max_dcl_err", variant="vpm-coarseup"), variants=["vpm-coarseup", "stock-fine"]),
+    fig("cases/bvi-naca0012/README.md", "the coupled coarse run, vpm-coarse-dt2, is {v}× faster than stock fine", BVI,
+        lambda: col(BVI, "speedup", variant="vpm-coarse-dt2"), variants=["vpm-coarse-dt2", "stock-fine"], ratio=True),
+    fig("cases/bvi-naca0012/README.md", "faster than stock fine, with error {v}.", BVI,
+        lambda: col(BVI, "max_dcl_err", variant="vpm-coarse-dt2"), variants=["vpm-coarse-dt2", "stock-fine"], ratio=True),
     fig("cases/bvi-naca0012/README.md", "**met**, {v}× (coarse)", BVI,
         lambda: col(BVI, "speedup", variant="vpm-coarse"), variants=["vpm-coarse", "stock-fine"], ratio=True),
     fig("cases/bvi-naca0012/README.md", "(coarse) and {v}×\n(coarseup)", BVI,
@@ -499,9 +590,9 @@ FIGURES = [
     fig("cases/bvi-naca0012/README.md", "0.0174–{v}.\n  - vpm-coarseup", BVI,
         lambda: max(col(BVI, "max_dcl_err", variant=v) for v in ("vpm-coarse", "vpm-coarse-dt2", "vpm-coarseup")),
         variants=INVISCID, ratio=True),
-    fig("cases/bvi-naca0012/README.md", "vpm-coarseup, {v} in 55.6 s, is above it", BVI,
+    fig("cases/bvi-naca0012/README.md", "vpm-coarseup, {v} in 55.6 s, is slower", BVI,
         lambda: col(BVI, "max_dcl_err", variant="vpm-coarseup"), variants=INVISCID, ratio=True),
-    fig("cases/bvi-naca0012/README.md", "vpm-coarseup, 0.0198 in {v} s, is above it", BVI,
+    fig("cases/bvi-naca0012/README.md", "vpm-coarseup, 0.0198 in {v} s, is slower", BVI,
         lambda: col(BVI, "wall_s", variant="vpm-coarseup"), variants=INVISCID, ratio=True),
     fig("cases/bvi-naca0012/README.md", "vpm-coarse ({v} in 74.0 s) and", BVI,
         lambda: col(BVI, "max_dcl_err", variant="vpm-coarse"), variants=INVISCID, ratio=True),
@@ -522,14 +613,55 @@ FIGURES = [
         lambda: col(BVI, "wall_s", variant="stock-coarse"), variants=["stock-coarse", "stock-coarseup"], ratio=True),
     fig("cases/bvi-naca0012/README.md", "s against {v} s, and gives", BVI,
         lambda: col(BVI, "wall_s", variant="stock-coarseup"), variants=["stock-coarse", "stock-coarseup"], ratio=True),
-    fig("cases/bvi-naca0012/README.md", "the dip; {v} s, against", BVI,
+    fig("cases/bvi-naca0012/README.md", "keeps the vortex, {v} of the analytic circulation", BVI,
+        lambda: field(BVI, "kept_circulation", "X_v -2.50", "rans-vpm-coarse"), variants=["rans-vpm-coarse"]),
+    fig("cases/bvi-naca0012/README.md", "against rans-stock-coarse's {v} (table above)", BVI,
+        lambda: field(BVI, "kept_circulation", "X_v -2.50", "rans-stock-coarse"), variants=["rans-stock-coarse"]),
+    fig("cases/bvi-naca0012/README.md", "closer on lift: {v} against", BVI,
+        lambda: col(BVI, "max_dcl_err", variant="rans-vpm-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "against rans-stock-coarse's {v}, both far", BVI,
+        lambda: col(BVI, "max_dcl_err", variant="rans-stock-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "its peak ΔC_l is {v} of fine's", BVI,
+        lambda: col(BVI, "peak_ratio_to_fine", variant="rans-vpm-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "of fine's against rans-stock-coarse's {v}.", BVI,
+        lambda: col(BVI, "peak_ratio_to_fine", variant="rans-stock-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "largest difference is at X_v = {v}, the window's end", BVI,
+        lambda: lift_diff("rans-vpm-coarse", against="rans-stock-fine")[1], variants=RANS),
+    fig("cases/bvi-naca0012/README.md", "largest difference is at X_v = {v}, the window's end", BVI,
+        lambda: lift_diff("rans-stock-coarse", against="rans-stock-fine")[1], variants=RANS),
+    fig("cases/bvi-naca0012/README.md", "(+{v} coupled, +0.0773 stock", BVI,
+        lambda: lift_diff("rans-vpm-coarse", against="rans-stock-fine")[0], variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "coupled, +{v} stock;", BVI,
+        lambda: lift_diff("rans-stock-coarse", against="rans-stock-fine")[0], variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "there their C_l is {v} and 0.155", BVI,
+        lambda: cl_at("rans-vpm-coarse", 2.0), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "C_l is 0.154 and {v} against", BVI,
+        lambda: cl_at("rans-stock-coarse", 2.0), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "against rans-stock-fine's {v}. It is", BVI,
+        lambda: cl_at("rans-stock-fine", 2.0), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "only: {v}× coupled", BVI,
+        lambda: col(BVI, "speedup", variant="rans-vpm-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "coupled, {v}× stock coarse;", BVI,
+        lambda: col(BVI, "speedup", variant="rans-stock-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "the coupled run's wall is {v}× rans-stock-coarse's", BVI,
+        lambda: col(BVI, "wall_s", variant="rans-vpm-coarse") / col(BVI, "wall_s", variant="rans-stock-coarse"),
+        variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "on the same mesh ({v} s, against", BVI,
         lambda: col(BVI, "wall_s", variant="rans-vpm-coarse"), variants=RANS, ratio=True),
-    fig("cases/bvi-naca0012/README.md", "rans-stock-coarse's {v} s in", BVI,
+    fig("cases/bvi-naca0012/README.md", "against rans-stock-coarse's {v} s in the same run", BVI,
         lambda: col(BVI, "wall_s", variant="rans-stock-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "away from the wake a largest error of {v} (rans-vpm-coarse)", BVI,
+        lambda: field(BVI, "vorticity_error_xv0", "max", "rans-vpm-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "(rans-vpm-coarse) against {v} (rans-stock-coarse)", BVI,
+        lambda: field(BVI, "vorticity_error_xv0", "max", "rans-stock-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "relative {v} against 2.70.", BVI,
+        lambda: field(BVI, "vorticity_error_xv0", "relative", "rans-vpm-coarse"), variants=RANS, ratio=True),
+    fig("cases/bvi-naca0012/README.md", "relative 2.59 against {v}.", BVI,
+        lambda: field(BVI, "vorticity_error_xv0", "relative", "rans-stock-coarse"), variants=RANS, ratio=True),
 ]
 
 
-CV_ROWS = ["stock-h0.1", "stock-h0.05", "stock-h0.025", "vpm-h0.1", "vpm-h0.05"]
+CV_ROWS = ["stock-h0.1", "stock-h0.05", "stock-h0.025", "vpm-h0.1", "vpm-h0.1-dt4", "vpm-h0.05"]
 CC_ROWS = CV_ROWS
 
 
@@ -546,9 +678,9 @@ def bvi(i_rows, column):
 
 
 BVI_ROWS = ["stock-coarse", "stock-fine", "vpm-coarse", "vpm-coarse-dt2", "stock-coarseup",
-            "vpm-coarseup", "rans-stock-coarse", "rans-vpm-coarse"]
+            "vpm-coarseup", "rans-stock-coarse", "rans-stock-fine", "rans-vpm-coarse"]
 KEPT = ["stock-coarse", "stock-coarseup", "stock-fine", "vpm-coarse", "vpm-coarseup",
-        "rans-stock-coarse", "rans-vpm-coarse"]
+        "rans-stock-coarse", "rans-stock-fine", "rans-vpm-coarse"]
 VORT = ["stock-coarse", "stock-coarseup", "vpm-coarse", "vpm-coarse-dt2", "vpm-coarseup"]
 
 NACA_ROWS = NACA_VARIANTS
@@ -579,13 +711,13 @@ TABLES = [
           variants=NACA_VARIANTS),
     table("README.md",
           "| solver | h | cells | wall | peak / exact peak at the same cells | L2 vorticity error | centre error |",
-          CV, ["pisoFoam"] * 3 + ["vpmPisoFoam"] * 2,
+          CV, ["pisoFoam"] * 3 + ["vpmPisoFoam"] * 3,
           [lambda i: None, lambda i: cv(i, "cells"), lambda i: cv(i, "wall_s"),
            lambda i: cv(i, "peak_ratio"), lambda i: cv(i, "l2_error"), lambda i: cv(i, "centre_error")],
           variants=CHANNEL),
     table("README.md",
           "| solver | h | cells | wall | peak | L2 vorticity error | core T dip / exact |",
-          CC, ["rhoPimpleFoam"] * 3 + ["vpmRhoPimpleFoam"] * 2,
+          CC, ["rhoPimpleFoam"] * 3 + ["vpmRhoPimpleFoam"] * 3,
           [lambda i: None, lambda i: cc(i, "cells"), lambda i: cc(i, "wall_s"),
            lambda i: cc(i, "peak_ratio"), lambda i: cc(i, "l2_error"), lambda i: cc(i, "tdip_ratio")],
           variants=CHANNEL),
@@ -607,7 +739,7 @@ TABLES = [
           variants=CHANNEL),
     table("cases/compressible-vortex/README.md",
           "| solver | h | cells | wall | peak | L2 | centre error | T dip ratio | mass balance (max) |",
-          CC, ["rhoPimpleFoam"] * 3 + ["vpmRhoPimpleFoam"] * 2,
+          CC, ["rhoPimpleFoam"] * 3 + ["vpmRhoPimpleFoam"] * 3,
           [lambda i: None, lambda i: cc(i, "cells"), lambda i: cc(i, "wall_s"),
            lambda i: cc(i, "peak_ratio"), lambda i: cc(i, "l2_error"), lambda i: cc(i, "centre_error"),
            lambda i: cc(i, "tdip_ratio"), lambda i: [col(CCB, "mass_max", variant=CC_ROWS[i])]],
