@@ -54,3 +54,5 @@ pub use solver::Solver;
 
 #[cfg(test)]
 pub(crate) mod testing;
+#[cfg(test)]
+mod no_panic_tests;
