@@ -20,14 +20,15 @@
 //! examples are valid. The seed is fixed (`PROPTEST_RNG_SEED` sets another); no regression
 //! files are written. About 3 s in release on two cores.
 //!
-//! Known issues kept out of the generators, each reproduced by an `#[ignore]`d test
-//! `known_*` below that names the input and where it fails (`cargo test -p vpm-bridge
-//! no_panic -- --ignored`; some fail only with overflow checks, as in the test profile):
-//! a seeding line of huge length (`seeding_create` panics), a large ω̃ or |Γ| followed by
-//! `advance` (the particle count explodes, out of memory), a particle beyond 9.2e18 lattice
-//! spacings at a remesh, a subnormal face spacing in `face_enthalpy_dip`, and a restart
-//! state with `seeding_first_last` > `seeding_attempts`. Face spacings between 0 and 1e-3 m
-//! are left out too (the cost grows as 1/h).
+//! The problems these properties found, now errors that name the input, each kept as a
+//! test `known_*` below (the generators still leave those inputs out): a seeding line of
+//! huge length (`seeding_create` panicked allocating its points), a large ω̃ or |Γ| followed
+//! by `advance` (more than a turn per particle step: the particles scattered and each remesh
+//! multiplied them until memory ran out), a particle beyond 2^52 lattice spacings at a
+//! remesh (an index overflow), a face spacing below 1e-6 of the particles' extent in
+//! `face_enthalpy_dip` (an overflow, and O(span/h) work), and a restart state with
+//! `seeding_first_last` > `seeding_attempts` (a subtraction overflow). Face spacings between
+//! 0 and 1e-3 m are left out of the generators (the cost grows as 1/h).
 
 use crate::bridge::Sampler;
 use crate::error::{Error, Failure};
@@ -811,7 +812,6 @@ proptest! {
 /// `rust_vpm::coupling::seeding::line::SeedingLine::points` (N = round(L/h) points, cast to
 /// usize, collected), also in release; a line of 1e7 m asks for 5e8 points (8 GB).
 #[test]
-#[ignore = "known panic: SeedingLine::points allocates round(L/h) points for any finite line"]
 fn known_seeding_line_too_long() {
     let text = "[particles]\nspacing = 0.02\n[seeding]\nline = [[0.0, -1e300], [0.0, 1e300]]\n";
     let (mut s, _dir) = solver_from(text);
@@ -829,7 +829,6 @@ fn known_seeding_line_too_long() {
 /// (`MAX_PARTICLES` is checked only when seeding vortices). The same follows from a
 /// particle file with |Γ| ≳ 1e3 read by `read_particles`.
 #[test]
-#[ignore = "known: remeshing at every limited sub-step multiplies the particle count without bound (OOM)"]
 fn known_particle_count_explodes() {
     let (mut s, _dir) = solver_from(&format!("{SEEDING}[substeps]\nmax_count = 4\n"));
     let (cx, cy, size) = grid();
@@ -848,7 +847,6 @@ fn known_particle_count_explodes() {
 /// release the index wraps and the particle's circulation is silently dropped (its M4′
 /// weights are 0).
 #[test]
-#[ignore = "known panic (overflow checks): Lattice::remesh of a particle beyond i64 lattice indices"]
 fn known_remesh_of_a_far_particle() {
     let (mut s, dir) = vortex(false);
     let particles = dir.path().join("p.csv");
@@ -872,7 +870,6 @@ fn known_remesh_of_a_far_particle() {
 /// samples and a face value of 0); for 1e-9 < h < 1e-4 the call takes O(span/h) time and
 /// memory (h = 1e-9: about 2e9 samples, 48 GB). h is not checked against a lower bound.
 #[test]
-#[ignore = "known panic (overflow checks): face_enthalpy_dip with a subnormal face spacing"]
 fn known_face_dip_of_a_tiny_h() {
     let (s, _dir) = vortex(false);
     let mut out = [0.0];
@@ -887,7 +884,6 @@ fn known_face_dip_of_a_tiny_h() {
 /// subtract with overflow" with overflow checks; in release it wraps and the second line is
 /// silently skipped.
 #[test]
-#[ignore = "known panic (overflow checks): Seeder::seed with seeding_first_last > seeding_attempts"]
 fn known_state_first_last_after_attempts() {
     let (mut s, dir) = solver_from(SEEDING2);
     let (cx, cy, size) = grid();
@@ -896,8 +892,10 @@ fn known_state_first_last_after_attempts() {
     std::fs::write(&state, "turned = 0.0\nremeshes = 0\nremoved = 0\nseeding_attempts = 0\nseeding_first_last = 5\n")
         .unwrap();
     let_cxx_string!(q = state.to_str().unwrap());
-    s.read_state(&q).unwrap();
-    // nothing on the first line to seed: the second line's window is looked at
+    // such a state is refused, naming the key and its line
+    let e = s.read_state(&q).unwrap_err().to_string();
+    assert!(e.contains("s.toml:5:") && e.contains("seeding_first_last"), "{e}");
+    // and the seeder, never given it, seeds as from a fresh start
     let r = s.seed(0.02, &vec![0.0; band.len()]);
     assert!(!r.as_ref().is_err_and(|e| e.to_string().contains(PANIC_TEXT)), "{:?}", r.err());
 }

@@ -132,11 +132,21 @@ pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
 /// for an unknown one), plus a "did you mean" for the closest expected key or variant.
 fn toml_error(text: &str, path: &Path, e: &toml::de::Error) -> VpmError {
     let (line, column) = e.span().map_or((1, 1), |s| line_column(text, s.start));
-    let mut message = e.message().trim_end().to_string();
+    let mut message = syntax_message(e);
     if let Some(hint) = suggestion(&message) {
         message.push_str(&format!("; did you mean `{hint}`?"));
     }
     VpmError::Config { path: path.to_path_buf(), line, column, message }
+}
+
+/// The parser's message, or (some syntax errors come without one) what it means.
+pub(crate) fn syntax_message(e: &toml::de::Error) -> String {
+    let m = e.message().trim_end();
+    if m.is_empty() {
+        "TOML syntax error here (an unfinished key, value, table header or string?)".to_string()
+    } else {
+        m.to_string()
+    }
 }
 
 /// For serde's "unknown field `a`, expected one of `b`, `c`" (or "unknown variant …"), the

@@ -23,7 +23,8 @@
 //! overrides it), 17 properties, 4,352 cases in all: coupling file 3 × 256 (a, b, c), scene
 //! file 3 × 256, particle CSV 2 × 256 (a, b), particle `.npy` 2 × 256, target CSV 2 × 256,
 //! target `.npy` 2 × 256, restart state 3 × 256; plus three plain tests that the valid
-//! examples are valid, and one ignored test of a known issue (an empty message, below).
+//! examples are valid, and one test of a problem they found (a TOML syntax error with an
+//! empty message, now given one).
 //! The seed is fixed (`PROPTEST_RNG_SEED` sets another, for a longer hunt with new cases),
 //! so a run is reproducible; no regression files are written. About a second in release.
 
@@ -728,14 +729,11 @@ fn the_valid_target_files_read() {
     }
 }
 
-/// Known issue, not a panic (found by the properties below, which therefore do not require
-/// a message): a TOML syntax error that the toml crate reports without a message, e.g. a
-/// value missing at the end of the file (`steps = `) or a bare carriage return, reaches
-/// the user as "file:line:column: " with nothing after it. The fix belongs in
-/// `config::toml_error` and `CouplerState::read` (a fallback such as "invalid TOML
-/// syntax"); `cargo test --test no_panic -- --ignored` checks it.
+/// Found by the properties below: a TOML syntax error that the toml crate reports without a
+/// message, e.g. a value missing at the end of the file (`steps = `) or a bare carriage
+/// return, reached the user as "file:line:column: " with nothing after it;
+/// `config::syntax_message` now says what it is.
 #[test]
-#[ignore = "known issue: a TOML syntax error can have an empty message (config::toml_error, CouplerState::read)"]
 fn a_toml_syntax_error_says_what_is_wrong() {
     for text in ["[time]\ndt = 0.01\nsteps = ", "\r[", "[particles]\nspacing = 0.02\nsigma ="] {
         let path = Path::new("t.toml");

@@ -156,6 +156,17 @@ impl Coupler {
         let (n, limited) = self.config.substeps.count(spin, dt);
         let h = dt / n as f64;
         self.substeps = SubstepReport { count: n, rotation: spin * h, limited };
+        // More than a turn in one particle step is no integration at all: the particles
+        // scatter, and each remesh multiplies them (the solver warns below this)
+        if limited && spin * h > 2.0 * std::f64::consts::PI {
+            return Err(VpmError::InvalidOption {
+                name: "substeps",
+                value: format!("{:.3e} rad in each of {n} particle steps", spin * h),
+                reason: format!(
+                    "the fastest core turns more than once in a particle step even with [substeps] max_count = {n}: raise max_count or shorten the time step (dt = {dt:e} s)"
+                ),
+            });
+        }
         // The state has not changed since update_rates, if that came last: reuse its û_p
         // and Γ̇ as the first RK4 stage.
         let (rates, own) = (self.rates.take(), self.own.take());
@@ -325,20 +336,20 @@ mod tests {
     /// A core turning ~8 rad in one CFD step (Γ 15, r_c 0.1, Δt 1/30, the convected-vortex
     /// scene's step for a vortex 30× its own): the default sub-steps ([`crate::coupling::substeps`])
     /// bring the particles within 1% of r_c of a run converged in the sub-step (0.05 rad),
-    /// where a single RK4 step of 8 rad puts them tens of percent off; one sub-step allowed
-    /// is reported as limited.
+    /// where two RK4 steps of 4 rad (max_count = 2, reported as limited) put them tens of
+    /// percent off, and one step of 8 rad (more than a turn) is an error.
     #[test]
     fn substeps_keep_a_fast_core_accurate() {
         let text = CASE
             .replace("spacing = 0.02", "spacing = 0.03")
             .replace("gamma = 0.5", "gamma = 15.0")
             .replace("[free_stream]", "[remesh]\nrotation = 0.0\n[free_stream]");
-        let run = |extra: &str| {
+        let try_run = |extra: &str| {
             let cfg = CouplingConfig::from_toml_str(&format!("{text}{extra}"), Path::new("p")).unwrap();
             let mut c = Coupler::new(cfg, 0.0, 0.0, false).unwrap();
-            c.advance(0.0, 1.0 / 30.0, &FreeStream { u: 0.0, v: 0.0 }).unwrap();
-            (c.particles().clone(), c.substeps())
+            c.advance(0.0, 1.0 / 30.0, &FreeStream { u: 0.0, v: 0.0 }).map(|_| (c.particles().clone(), c.substeps()))
         };
+        let run = |extra: &str| try_run(extra).unwrap();
         let (reference, r) = run("[substeps]\nmax_rotation = 0.05\nmax_count = 4096\n");
         assert!(r.count > 100 && !r.limited, "{r:?}");
         let off = |p: &Particles| {
@@ -347,11 +358,14 @@ mod tests {
         };
         let (p, r) = run("");
         assert!(r.count >= 15 && r.rotation <= 0.5 && !r.limited, "{r:?}");
-        let (p1, r1) = run("[substeps]\nmax_count = 1\n");
-        assert!(r1.count == 1 && r1.limited && r1.rotation > 7.0, "{r1:?}");
-        let (e, e1) = (off(&p), off(&p1));
+        let (p2, r2) = run("[substeps]\nmax_count = 2\n");
+        assert!(r2.count == 2 && r2.limited && r2.rotation > 3.5, "{r2:?}");
+        let (e, e2) = (off(&p), off(&p2));
         assert!(e < 0.01, "default sub-steps: {e:.2e} r_c from the converged positions");
-        assert!(e1 > 0.1, "a single step: only {e1:.2e} r_c off");
+        assert!(e2 > 0.1, "two steps of 4 rad: only {e2:.2e} r_c off");
+        // more than a turn in a particle step is an error naming the key
+        let err = try_run("[substeps]\nmax_count = 1\n").err().expect("8 rad in one step").to_string();
+        assert!(err.contains("max_count = 1") && err.contains("turns more than once"), "{err}");
     }
 
     /// Convected by a uniform ũ the vortex moves at that speed; removal counts particles.

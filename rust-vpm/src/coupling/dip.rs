@@ -200,7 +200,17 @@ pub fn face_enthalpy_dip(p: &Particles, x: &[f64], y: &[f64], nx: &[f64], ny: &[
         let first = tx.len();
         // The box spans at most its diagonal along any ray through it.
         let span = (bx1 - bx0).hypot(by1 - by0) + 2.0 * reach;
-        let m_max = (span / h[i]).ceil() as usize + 1;
+        // (a face a millionth of the particles' extent apart is no mesh face: its samples
+        // would take O(span/h) time and memory)
+        let samples = (span / h[i]).ceil();
+        if !(samples <= 1e6) {
+            return Err(VpmError::InvalidOption {
+                name: "face spacing",
+                value: format!("face {i}: h = {:e} m", h[i]),
+                reason: format!("below 1e-6 of the particles' extent with their reach ({span:e} m)"),
+            });
+        }
+        let m_max = samples as usize + 1;
         for side in [-1.0f64, 1.0] {
             for m in 0..m_max {
                 let s = side * (m as f64 + 0.5) * h[i];

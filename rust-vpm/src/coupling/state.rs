@@ -41,9 +41,23 @@ impl CouplerState {
     /// Read a file written by [`CouplerState::write`].
     pub fn read(path: &Path) -> Result<Self> {
         let text = std::fs::read_to_string(path).map_err(|e| VpmError::io(path, e))?;
-        toml::from_str(&text).map_err(|e| {
+        let state: Self = toml::from_str(&text).map_err(|e| {
             let (line, column) = e.span().map_or((1, 1), |s| crate::config::line_column(&text, s.start));
-            VpmError::Parse { path: path.to_path_buf(), line, column, message: e.message().to_string() }
-        })
+            VpmError::Parse { path: path.to_path_buf(), line, column, message: crate::config::syntax_message(&e) }
+        })?;
+        // The last first-line seeding is one of the attempts made
+        if state.seeding_first_last > state.seeding_attempts {
+            let line = text.lines().position(|l| l.trim_start().starts_with("seeding_first_last")).map_or(1, |i| i + 1);
+            return Err(VpmError::Parse {
+                path: path.to_path_buf(),
+                line,
+                column: 1,
+                message: format!(
+                    "seeding_first_last = {} is after seeding_attempts = {}: a state of another run?",
+                    state.seeding_first_last, state.seeding_attempts
+                ),
+            });
+        }
+        Ok(state)
     }
 }

@@ -9,7 +9,9 @@
 //! into n = ⌈Ω Δt / max_rotation⌉ particle steps, with ũ sampled at each sub-step's stage
 //! positions from the field of the start of the CFD step (the only one there is before the
 //! CFD solves: the same level the single step uses), and reports n. When n would exceed
-//! `max_count` it takes `max_count` and reports that the limit held, naming it. The particle
+//! `max_count` it takes `max_count` and reports that the limit held, naming it; past a full
+//! turn per particle step the coupler stops with an error instead (the particles would
+//! scatter, and every remesh multiply them). The particle
 //! CFL |u| Δt / h is not a limit of the particles' own integration (their velocity varies on
 //! the scale of the core, which the rotation criterion measures), so it is not used.
 

@@ -26,6 +26,7 @@
 
 use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
+use crate::lagrangian::vortices::MAX_PARTICLES;
 use crate::particles::Particles;
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -67,8 +68,21 @@ impl Lattice {
         let (x0, y0) = self.origin;
         // (Γ, q) per node: the enthalpy-dip strength q is spread with the same weights.
         let mut nodes: BTreeMap<(i64, i64), (f64, f64)> = BTreeMap::new();
+        // Lattice indices, and their stencil's, must be exact in f64 and fit i64: a particle
+        // farther than 2^52 spacings from the origin has been carried off by a blow-up
+        const FAR: f64 = 4_503_599_627_370_496.0; // 2^52
         for k in 0..p.len() {
             let (sx, sy) = ((p.x[k] - x0) / self.h, (p.y[k] - y0) / self.h);
+            if !(sx.abs() < FAR && sy.abs() < FAR) {
+                return Err(VpmError::InvalidOption {
+                    name: "particle position",
+                    value: format!("particle {k} at ({:e}, {:e})", p.x[k], p.y[k]),
+                    reason: format!(
+                        "more than 2^52 remesh spacings ({:e} m) from the lattice origin: it cannot be remeshed (carried off by a blow-up?)",
+                        self.h
+                    ),
+                });
+            }
             let (i0, j0) = (sx.floor() as i64, sy.floor() as i64);
             let wx: [f64; 4] = std::array::from_fn(|a| m4_prime(sx - (i0 - 1 + a as i64) as f64));
             let wy: [f64; 4] = std::array::from_fn(|b| m4_prime(sy - (j0 - 1 + b as i64) as f64));
@@ -81,6 +95,15 @@ impl Lattice {
                         node.1 += w * p.h_dip[k];
                     }
                 }
+            }
+            // Scattered particles (a blow-up) land on 16 nodes each, and every further remesh
+            // multiplies them until memory runs out: stop at the particle limit instead
+            if nodes.len() > MAX_PARTICLES {
+                return Err(VpmError::InvalidOption {
+                    name: "remesh",
+                    value: format!("{} particles -> more than {MAX_PARTICLES} lattice nodes", p.len()),
+                    reason: "the particles have scattered over the lattice (a blow-up? a time step too long for the cores' rotation?)".into(),
+                });
             }
         }
         let g_max = nodes.values().fold(0.0f64, |m, n| m.max(n.0.abs()));

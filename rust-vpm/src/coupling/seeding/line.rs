@@ -46,7 +46,19 @@ impl SeedingLine {
                 reason: "must be finite and > 0".into(),
             });
         }
-        let n = ((length / h).round() as usize).max(1);
+        // (a line of more than the particle limit's points is not a seeding line but a typo)
+        let count = (length / h).round();
+        if count > crate::lagrangian::vortices::MAX_PARTICLES as f64 {
+            return Err(VpmError::InvalidOption {
+                name: "seeding line",
+                value: format!("{:?} -> {:?}", self.a, self.b),
+                reason: format!(
+                    "{length:e} m long at spacing {h:e} m would take {count:e} particles (limit {})",
+                    crate::lagrangian::vortices::MAX_PARTICLES
+                ),
+            });
+        }
+        let n = (count as usize).max(1);
         let (x, y) = (0..n)
             .map(|k| {
                 let s = (k as f64 + 0.5) / n as f64;
