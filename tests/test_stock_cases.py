@@ -69,9 +69,10 @@ class StockTutorials(unittest.TestCase):
     """Tutorials of openfoam-examples, unchanged but for a vortex of negligible strength in
     constant/vpmProperties.toml, run by the stock and the coupled solver."""
 
-    def pair(self, tmp, tutorial, toml, end_time, write_steps, utilities):
+    def pair(self, tmp, tutorial, toml, end_time, write_steps, utilities,
+             solvers=("pisoFoam", "vpmPisoFoam")):
         runs = {}
-        for solver in ("pisoFoam", "vpmPisoFoam"):
+        for solver in solvers:
             case = ofcase.copy_case(ofcase.tutorial(*tutorial), os.path.join(tmp, solver))
             ofcase.set_entry(case, "system/controlDict", "endTime", repr(end_time))
             ofcase.set_entry(case, "system/controlDict", "writeControl", "timeStep")
@@ -85,8 +86,8 @@ class StockTutorials(unittest.TestCase):
             runs[solver] = (case, read(log))
         return runs
 
-    def compare(self, runs, fields):
-        (stock, _), (vpm, text) = runs["pisoFoam"], runs["vpmPisoFoam"]
+    def compare(self, runs, fields, solvers=("pisoFoam", "vpmPisoFoam"), tol=1e-6):
+        (stock, _), (vpm, text) = runs[solvers[0]], runs[solvers[1]]
         self.assertNotIn("no vpmProperties.toml", text)
         self.assertRegex(text, r"Utilde takes U's numerics where the case gives it none")
         t = last_time(stock)
@@ -98,14 +99,14 @@ class StockTutorials(unittest.TestCase):
         print(f"\n  t = {t}: stock U changed by up to {flow:.4g} from the start; coupled - "
               f"stock {diff:.3g}", end="")
         self.assertGreater(flow, 0.1 * max_magnitude(Us), "the tutorial's flow develops")
-        self.assertLess(diff, 1e-6 * flow)
+        self.assertLess(diff, tol * flow)
         for name in fields:
             a, b = (ofcase.read_field(os.path.join(d, t, name), n=ofcase.n_cells(d)).internal
                     for d in (stock, vpm))
             scale = max(abs(x) for x in a)
             d = max(abs(x - y) for x, y in zip(a, b))
             print(f"; {name} {d:.3g} of {scale:.3g}", end="")
-            self.assertLess(d, 1e-6 * scale, name)
+            self.assertLess(d, tol * scale, name)
         return text
 
     def test_cavity_from_rest(self):
@@ -117,6 +118,22 @@ class StockTutorials(unittest.TestCase):
             text = self.compare(runs, ["k", "epsilon"])
             self.assertRegex(text, r"the vortex is added to the case's U")
             self.assertNotIn("blow-up bound", text)
+
+    def test_compressible_cavity_from_rest(self):
+        # rhoPimpleFoam RAS cavity (kOmegaSST, air at rest, the lid at 1 m/s): its
+        # fvSchemes have no div(devRhoReff), which the coupled energy source takes from the
+        # momentum equation's viscous term. [initial] vortex is set: the lid's wall
+        # vorticity lies around the particles, and auto stops saying it cannot tell
+        toml = (VORTEX.format(spacing=0.003, x=0.05, y=0.05, gamma=1e-10, rc=0.01)
+                + '[initial]\nvortex = "superposed"\n')
+        solvers = ("rhoPimpleFoam", "vpmRhoPimpleFoam")
+        with ofcase.workdir("stock-rho-cavity") as tmp:
+            runs = self.pair(tmp, ("compressible", "rhoPimpleFoam", "RAS", "cavity"), toml,
+                             0.2, 20, ["blockMesh"], solvers=solvers)
+            # the compressible split differs from stock by ~1e-5 of a disturbance even
+            # without particles (test_case_habits): 1e-4 of the flow's change
+            text = self.compare(runs, ["T"], solvers=solvers, tol=1e-4)
+            self.assertIn("divSchemes/div(devRhoReff)", text)
 
     def test_porous_blockage_outlet_and_porosity(self):
         # pressureInletOutletVelocity at the outlet, explicitPorositySource on U in a
