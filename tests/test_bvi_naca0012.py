@@ -18,7 +18,7 @@ particles keep it within 5% of the analytic vortex's, stock on the same mesh les
 The coupled run is also the stability suite's transonic BVI (issue 6): it must complete
 with that response, at least as strong as stock's. Until stop 11 it stopped at X_v ~ 0.2
 (negative energy in the 0.2 m cells below the airfoil) and the test accepted a stop with a
-named cause; with splitVelocity::reconstructFlux in place of fvc::reconstruct it completes
+named cause; with faceFits::reconstructFlux in place of fvc::reconstruct it completes
 (C_l minimum -0.188 at X_v = -0.02 against stock's -0.171), so a stop is now a failure.
 """
 

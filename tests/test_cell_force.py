@@ -1,4 +1,4 @@
-"""splitVelocity::cellForce, the cell-centred force of `splitPressureGradient gauss`
+"""faceFits::cellForce, the cell-centred force of `splitPressureGradient gauss`
 (openfoam-bridge/splitVelocity): a least-squares fit of the face force's line integrals
 along the owner -> neighbour segments, which replaced fvc::reconstruct of the face force
 when reconstruct amplified it 1e4-fold on the BVI airfoil's sliver cells.
@@ -14,7 +14,7 @@ rho a at the cell centres from the particles, vpmCellRhoA):
 - on a mesh of parallelograms skewed by 27 degrees it stays an approximation of rho a at
   the cell centres (within 3 r_c of the vortex, below 25% of max |rho a|, at h = r_c/2),
   better than the reconstruction of the same face force, and the run holds the vortex
-  (the particles move with splitVelocity::reconstructFlux of the mass flux: OpenFOAM's
+  (the particles move with faceFits::reconstructFlux of the mass flux: OpenFOAM's
   fvc::reconstruct, whose 2D inverse is decided from the first cell, was wrong at every
   other cell of this mesh and the particles left the vortex in one step).
 """

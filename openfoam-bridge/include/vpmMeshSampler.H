@@ -7,7 +7,7 @@ Description
     points, which vpm::Solver::advance samples during the RK4 stages of the particles'
     step. Declared to Rust in openfoam-bridge/src/bridge.rs (its extern "C++" block),
     which the generated glue checks against this class at compile time; implemented by
-    the split-velocity solvers (splitVelocityParticles.C).
+    the split-velocity solvers (splitVelocity/particleSampler.C).
 
     An exception thrown by sample() reaches Rust as an error: the step is rejected and
     Solver::advance throws rust::Error.

@@ -17,8 +17,8 @@ namespace Foam
     defineTypeNameAndDebug(splitVelocity, 0);
     defineTypeNameWithName
     (
-        splitVelocity::registryEntry,
-        splitVelocity::registryEntry::typeName_()
+        splitVelocityRegistryEntry,
+        splitVelocityRegistryEntry::typeName_()
     );
 }
 
@@ -42,46 +42,13 @@ Foam::fileName Foam::splitVelocity::configFile(const Time& runTime)
 
 const Foam::splitVelocity* Foam::splitVelocity::findActive(const objectRegistry& mesh)
 {
-    const registryEntry* entry = mesh.cfindObject<registryEntry>(typeName);
+    const splitVelocityRegistryEntry* entry =
+        mesh.cfindObject<splitVelocityRegistryEntry>(typeName);
     return entry ? &entry->coupling() : nullptr;
 }
 
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
-
-void Foam::splitVelocity::libraryError
-(
-    const char* what,
-    const rust::Error& err
-) const
-{
-    FatalErrorInFunction
-        << "vortex particle library, " << what << ": " << err.what()
-        << nl << "    (time " << mesh_.time().timeName() << ")"
-        << exit(FatalError);
-
-    // exit(FatalError) ends the run, or throws with FatalError.throwExceptions():
-    // it does not return, which the compiler cannot see
-    std::abort();
-}
-
-
-void Foam::splitVelocity::xy
-(
-    const UList<point>& pts,
-    std::vector<double>& x,
-    std::vector<double>& y
-)
-{
-    x.resize(pts.size());
-    y.resize(pts.size());
-    forAll(pts, i)
-    {
-        x[i] = pts[i].x();
-        y[i] = pts[i].y();
-    }
-}
-
 
 bool Foam::splitVelocity::createLibrary(const fileName& config)
 {
@@ -111,7 +78,8 @@ bool Foam::splitVelocity::createLibrary(const fileName& config)
         vpm_.clear();
         return false;
     }
-    registryEntry_.reset(new registryEntry(*this));
+    dip_.reset(new particleEnthalpyDip(mesh_, solver()));
+    registryEntry_.reset(new splitVelocityRegistryEntry(mesh_, *this));
     return true;
 }
 
@@ -168,14 +136,9 @@ Foam::splitVelocity::splitVelocity
     nu_(nu),
     rho_(rho),
     vpm_(),
+    health_(mesh_),
     centreSet_(0),
     cellSet_(0),
-    segmentSet_(0),
-    healthBoundFactor_(100),
-    UScale_(1),
-    pRef_(0),
-    pScale_(1),
-    rhoScale_(1),
     laplacian_(false),
     energySource_(false),
     particleOutput_(true),
@@ -206,16 +169,17 @@ Foam::splitVelocity::splitVelocity
     inheritNumerics();
     createFields();
     readComponents();
-    search_.reset(new meshSearch(mesh_, polyMesh::FACE_PLANES));
+    fits_.reset(new faceFits(p_));
+    sampler_.reset(new particleSampler(mesh_));
     createPointSets();
-    createSegmentSet();
+    segments_.reset(new faceSegments(p_, solver()));
     if (seeding_)
     {
         createSeeding();
     }
     readState();
     initialiseUtilde();
-    setHealthScales();
+    health_.setScales(U_, *UhatPtr_, p_, rho_);
     if (seeding_)
     {
         seedingReference();
@@ -226,15 +190,19 @@ Foam::splitVelocity::splitVelocity
 }
 
 
-Foam::splitVelocity::registryEntry::registryEntry(const splitVelocity& coupling)
+Foam::splitVelocityRegistryEntry::splitVelocityRegistryEntry
+(
+    const fvMesh& mesh,
+    const splitVelocity& coupling
+)
 :
     regIOobject
     (
         IOobject
         (
             splitVelocity::typeName,
-            coupling.mesh_.time().timeName(),
-            coupling.mesh_,
+            mesh.time().timeName(),
+            mesh,
             IOobject::NO_READ,
             IOobject::NO_WRITE
         )
@@ -249,6 +217,7 @@ Foam::splitVelocity::~splitVelocity()
 {
     // Out of the registry before the library goes
     registryEntry_.clear();
+    dip_.clear();
     vpm_.clear();
 }
 

@@ -4,53 +4,33 @@ Class
 
 Description
     The split-velocity method (Huntley, Jones & Gaitonde, J. Aircraft 2019, Eqs. 10-15,
-    20-25) for incompressible solvers: u = u~ + u^, with u^ induced by vortex particles
-    (rust-vpm through the typed interface of openfoam-bridge/src/bridge.rs, whose C++
-    header cxx generates) and u~ solved by the finite volume code.
-
-    - u~ is transported by the total flux phi = phi~ + phi^, phi^ = u^_f . S_f at face
-      centres, the "grid flux" of a grid moving with -u^ (the DLR-TAU form); continuity
-      holds for the total flux.
-    - The momentum source f = -s_m(u^) + nu Lap(u^) (Eq. 14) is integrated along the line
-      between the two cell centres of every face and enters as a face force beside
-      snGrad(p), as buoyancy does in buoyantBoussinesqPimpleFoam: most of s_m is the
-      cyclostrophic balance (u^.grad)u^ = -grad p^, which the mesh pressure then cancels
-      exactly. grad u^ and Lap u^ come from the particles (Eq. 25), never from the mesh.
-    - Time levels: the particles are advanced first, with u~ of t^n sampled at each
-      particle; u^, phi^ and the source are then evaluated at t^(n+1), with u~ from t^n in
-      (u~ + u^).grad u^, and du^/dt by the chain rule from the particles' velocities and
-      strength rates (Eqs. 20-22).
-    - Boundary conditions constrain the total velocity: fixed values give u~_b = u_b - u^_b,
-      slip and symmetry planes get the flux phi~_b = -phi^_b so the total normal velocity
-      vanishes, zero-gradient stays zero-gradient in u~, mixed conditions (inletOutlet,
-      pressureInletOutletVelocity...) keep u's fraction with u~_ref = u_ref - u^_b.
-      The face force is zero on faces whose flux the velocity condition fixes (all but
-      fixed-pressure patches).
-
-    Compressible solvers (constructed with rho; Eqs. 13-15, docs/coupling.md): phi~ is the
-    mass flux rho_f u~_f.S_f, the hat flux rho_f phi^ and the face force
-    rho_f a + mu_f Lap(u^) (a = -s_m/rho, inviscid, from the particles; Lap(u^) integrated
-    separately so a variable mu_eff multiplies it) join phiHbyA, so the transonic phid
-    carries them too; the energy equation gets the source u^.grad(p) + rho u~.a
-    - u^.div(tau) of the split form; and the sources are re-evaluated with the latest u~
-    at every outer corrector (updateSources).
+    20-25): u = u~ + u^, with u^ induced by vortex particles (rust-vpm, through the
+    interface cxx generates from openfoam-bridge/src/bridge.rs) and u~ solved by the
+    finite volume code. u~ is transported by the total flux phi~ + phi^ (phi^ the
+    "grid flux" of a grid moving with -u^, the DLR-TAU form); the momentum source
+    (Eq. 14) enters as a face force beside snGrad(p); boundary conditions constrain
+    the total velocity. Compressible solvers (constructed with rho) carry the mass
+    flux, the hat mass flux, the energy source of the split form, and re-evaluate the
+    sources at every outer corrector. docs/coupling.md gives the formulation and
+    docs/architecture.md one step's call sequence.
 
     Without constant/vpmProperties.toml the object is inactive and the solver is the
     stock one.
 
 SourceFiles
     splitVelocity.C           the library: construction, registration, destruction
-    splitVelocityParticles.C  the particle sets, the sampler, the advance, u^ and phi^
-    splitVelocityFields.C     the split fields and their boundary conditions
-    splitVelocityForces.C     the face forces, cellForce, reconstructFlux, and the
-                              force terms of the solvers' momentum and pressure
-    splitVelocityEnergy.C     compressible: the energy source, its restart and check,
-                              and the particles' enthalpy dip
+    splitVelocityI.H          inline access
+    splitVelocityParticles.C  the particle sets, the advance, u^ and phi^
+    splitVelocityFields.C     the split fields, the total flux and u = u~ + u^
+    splitVelocityForces.C     the face forces and the solvers' force terms
+    splitVelocityEnergy.C     compressible: the energy source, its restart and check
     splitVelocitySeeding.C    seeding
-    splitVelocityReport.C     writing, restart state, health checks and the report
+    splitVelocityReport.C     writing, restart state and the report
     splitVelocityOptions.C    the case's fvOptions
     splitVelocityNumerics.C   Utilde's schemes, solvers and relaxation from U's
-    vpmDip.C                  the vpmDip interpolation scheme (vpmRhoPimpleFoam)
+    The parts it owns, each a class (.H, .C) of its own: splitBoundaryConditions,
+    faceSegments, faceFits, particleSampler, particleEnthalpyDip, blowUpCheck,
+    splitVelocityRegistryEntry; vpmLibrary, the library's calls and errors
 
 \*---------------------------------------------------------------------------*/
 
@@ -59,12 +39,15 @@ SourceFiles
 
 #include "fvCFD.H"
 #include "clockTime.H"
-#include "meshSearch.H"
-#include "tetIndices.H"
-#include "regIOobject.H"
 #include <string>
-#include <vector>
-#include "vpm_bridge/src/bridge.rs.h"
+#include "vpmLibrary.H"
+#include "particleSampler.H"
+#include "faceFits.H"
+#include "particleEnthalpyDip.H"
+#include "splitBoundaryConditions.H"
+#include "blowUpCheck.H"
+#include "faceSegments.H"
+#include "splitVelocityRegistryEntry.H"
 
 namespace Foam
 {
@@ -76,198 +59,98 @@ namespace fv
 
 class splitVelocity
 {
-    // Private classes
-
-        //- The active coupling's entry in its mesh's object registry, under the name
-        //  splitVelocity::typeName: how the vpmDip interpolation scheme, which sees
-        //  only the mesh, finds the coupling (findActive). A holder rather than
-        //  splitVelocity itself: as a regIOobject the class would take on IOobject's
-        //  interface, and its write() (the particles at write times) would hide
-        //  regIOobject::write.
-        class registryEntry
-        :
-            public regIOobject
-        {
-            const splitVelocity& coupling_;
-
-        public:
-
-            TypeNameNoDebug("splitVelocityRegistryEntry");
-
-            //- Register the coupling with its mesh (never read or written)
-            explicit registryEntry(const splitVelocity& coupling);
-
-            const splitVelocity& coupling() const
-            {
-                return coupling_;
-            }
-
-            //- Nothing to write: the entry is NO_WRITE
-            virtual bool writeData(Ostream&) const
-            {
-                return true;
-            }
-        };
-
-
     // Private data
 
+        //- The mesh, u (read from and written to "U"), p (which patches fix it),
+        //  the laminar nu [m2/s] (the particles' diffusion, the incompressible
+        //  source) and rho (compressible solvers; null for incompressible ones)
         const fvMesh& mesh_;
-
-        //- The physical velocity u (read from and written to "U")
         volVectorField& U_;
-
-        //- Pressure, to know which patches fix it
         const volScalarField& p_;
-
-        //- Laminar kinematic viscosity [m2/s], for the particles' diffusion (and the
-        //  incompressible source)
         scalar nu_;
-
-        //- Density, for compressible solvers (null for incompressible ones)
         const volScalarField* rho_;
 
         //- The particle solver, empty when inactive
         autoPtr<rust::Box<vpm::Solver>> vpm_;
 
-        //- u~ [m/s]: what the finite volume equations solve for
+        //- The split fields: u~ [m/s], what the finite volume equations solve
+        //  for, and phi~ [m3/s]; u^ at cell centres and boundary faces [m/s] and
+        //  phi^ = u^_f.S_f [m3/s]
         autoPtr<volVectorField> UtildePtr_;
-
-        //- phi~ [m3/s]
         autoPtr<surfaceScalarField> phiTildePtr_;
-
-        //- u^ at cell centres and boundary faces [m/s]
         autoPtr<volVectorField> UhatPtr_;
-
-        //- phi^ = u^_f . S_f [m3/s]
         autoPtr<surfaceScalarField> phiHatPtr_;
 
-        //- Face force of the source, f . d |S_f| / (n . d) [m3/s2], the analogue of
-        //  snGrad(p) |S_f|
+        //- The face force of the source, f.d|S_f|/(n.d) [m3/s2], the analogue of
+        //  snGrad(p)|S_f|; compressible, the integral of Lap(u^).dl x deltaCoeff x
+        //  |S_f| [m2/s] apart, which the face mu_eff multiplies
         autoPtr<surfaceScalarField> faceForcePtr_;
-
-        //- Compressible: integral of Lap(u^).dl x deltaCoeff x |S_f| [m2/s], which the
-        //  face mu_eff multiplies
         autoPtr<surfaceScalarField> faceLaplacianPtr_;
 
-        //- The inverse of cellForce's least-squares matrix per cell (mesh only; built at
-        //  its first call)
-        mutable autoPtr<symmTensorField> cellForceInverse_;
-
-        //- The inverse of reconstructFlux's matrix sum_f S_f S_f/|S_f| per cell (mesh
-        //  only; built at its first call)
-        mutable autoPtr<symmTensorField> reconstructInverse_;
-
-        //- Compressible: the inviscid acceleration a = -s_m(u^)/rho at cell centres
-        //  [m/s2], for the energy source
+        //- Compressible: the inviscid acceleration a = -s_m(u^)/rho at cell
+        //  centres [m/s2], for the energy source; this outer corrector's momentum
+        //  face force [kg m/s2] and, with splitPressureGradient gauss (gaussGradp_:
+        //  the pressure by fvc::grad(p), the particles' force by cellForce), its
+        //  cell fit [kg/m2/s2] (updateMomentumForce)
         autoPtr<volVectorField::Internal> accelerationPtr_;
-
-        //- Compressible: this outer corrector's momentum face force (momentumFaceForce)
-        //  [kg m/s2] and, with splitPressureGradient gauss, its cell fit (cellForce)
-        //  [kg/m2/s2] (updateMomentumForce)
         autoPtr<surfaceScalarField> momentumForcePtr_;
         autoPtr<volVectorField> cellMomentumForcePtr_;
-
-        //- Compressible: splitPressureGradient gauss (the pressure by fvc::grad(p)
-        //  and the particles' force by cellForce) rather than reconstruct
         bool gaussGradp_ = false;
 
-        //- The active components, for the log
+        //- The parts, each a class of its own: u~'s boundary conditions, the
+        //  face sources' segments, the cell-centred fits, u~ at the particles,
+        //  the particles' enthalpy dip, the blow-up check, and this object's
+        //  entry in the mesh's registry while it is active
+        autoPtr<splitBoundaryConditions> boundaries_;
+        autoPtr<faceSegments> segments_;
+        autoPtr<faceFits> fits_;
+        autoPtr<particleSampler> sampler_;
+        autoPtr<particleEnthalpyDip> dip_;
+        blowUpCheck health_;
+        autoPtr<splitVelocityRegistryEntry> registryEntry_;
+
+        //- Library point sets: cell and face centres; compressible, cell
+        //  centres with the gradient
+        size_t centreSet_;
+        size_t cellSet_;
+
+        //- The active components, for the log; the components' switches
+        //  ([sources], [output] of vpmProperties.toml): mu Lap(u^) in the
+        //  compressible face force, the compressible energy source, particle
+        //  files; a at the cell centres (cellSet_: for the energy source, and for
+        //  cellForce's debug output vpmCellRhoA)
         std::string components_;
+        bool laplacian_;
+        bool energySource_;
+        bool particleOutput_;
+        bool cellAcceleration_ = false;
 
         //- The entries inheritNumerics gave Utilde ("divSchemes/div(phi,Utilde)",
         //  "solvers/Utilde"...), and whether it has run
         List<string> numericsTaken_;
         bool numericsChecked_ = false;
 
-        //- Cell search for the particle sampler
-        autoPtr<meshSearch> search_;
-
-        //- The particle sampler's caches (splitVelocityParticles.C): every cell's
-        //  tetrahedra (polyMeshTetDecomposition::cellTetIndices, once: the mesh is
-        //  static), and the cell and tetrahedron that held each particle at the last
-        //  sample, tried first at the next
-        List<List<tetIndices>> cellTets_;
-        std::vector<label> particleCell_;
-        std::vector<label> particleTet_;
-
-        //- Library point and segment sets (cellSet_: compressible, with the gradient)
-        size_t centreSet_;
-        size_t cellSet_;
-        size_t segmentSet_;
-
-        //- The blow-up check: a field beyond this factor times its scale at the start
-        //  (|u| of cells, boundaries and u^; |p - p_mean|, 1/2 rho |u|^2 or rho c |u|;
-        //  rho) stops the run
-        scalar healthBoundFactor_;
-        scalar UScale_;
-        scalar pRef_;
-        scalar pScale_;
-        scalar rhoScale_;
-
-        //- The last time written, for the message of a failed step
-        word lastWrite_;
-
-        //- Components ([sources], [output] of vpmProperties.toml): mu Lap(u^) in the
-        //  compressible face force, the compressible energy source, particle files
-        bool laplacian_;
-        bool energySource_;
-        bool particleOutput_;
-
-        //- a at the cell centres from the particles (the cell set with grad u^): for
-        //  the energy source, and for cellForce's debug output (vpmCellRhoA)
-        bool cellAcceleration_ = false;
-
-        //- Faces of the segment set: internal faces, then (patch, face) of fixed-p patches
-        labelList segmentPatch_;
-        labelList segmentFace_;
-
-        //- Started from a time this solver wrote (Utilde and phiTilde read)?
+        //- Started from a time this solver wrote (Utilde and phiTilde read)? The
+        //  particles read from the start time's uniform/vpmParticles.csv (not made
+        //  from [[vortex]]: the case's U then holds them)?
         bool restarted_;
-
-        //- The particles read from the start time's uniform/vpmParticles.csv (not
-        //  made from [[vortex]]): the case's U then holds them
         bool particlesRead_ = false;
 
-        //- Patches whose velocity condition is a slip or symmetry one
-        labelList slipPatches_;
-
-        //- Patches whose velocity condition fixes the value
-        labelList fixedValuePatches_;
-
-        //- Patches whose velocity condition is mixed or directionMixed
-        labelList mixedPatches_;
-        labelList directionMixedPatches_;
-
-        //- The particles' enthalpy dip h^ [J/kg] at the cell centres and boundary
-        //  faces, and its face values at the internal faces (enthalpyDip); valid until
-        //  the particles next move (correct)
-        mutable autoPtr<volScalarField> cellDipPtr_;
-        mutable autoPtr<scalarField> faceDipPtr_;
-
-        //- The internal faces where the face values' sums hold (dipLatticeFaces);
-        //  the mesh is static, so once per run
-        mutable autoPtr<boolList> dipLatticePtr_;
-
-        //- This object in the mesh's registry while it is active
-        autoPtr<registryEntry> registryEntry_;
-
-        //- Wall time spent in the library this step and in total [s]
+        //- Wall time in the library this step and in total [s]; this step's in
+        //  advance, cell and face u^, face sources, and the sampling of u~ within
+        //  advance [s]
         scalar stepLibraryTime_;
         scalar totalLibraryTime_;
-
-        //- This step's time in advance, cell and face u^, face sources, and the
-        //  sampling of u~ within advance [s]
         FixedList<scalar, 4> phaseTime_;
 
-        //- Seeding ([seeding] in vpmProperties.toml): the cells next to the line whose
-        //  vorticity the library reads, empty without seeding
+        //- Seeding ([seeding] in vpmProperties.toml): the cells next to the line
+        //  whose vorticity the library reads (empty without seeding); this step's
+        //  particles seeded, wall time [s], and max|u~ + u^ - u|/max|u| after the
+        //  transfer
         bool seeding_;
         labelList seedBand_;
-        //- Particles seeded this step, and the seeding's wall time this step [s]
         label seededNow_;
         scalar seedTime_;
-        //- max|u~ + u^ - u|/max|u| after this step's transfer
         scalar transferError_;
 
 
@@ -276,45 +159,32 @@ class splitVelocity
         // Construction, in the constructor's order (splitVelocity.C and the files
         // of each step's concern)
 
-            //- The library from the case's vpmProperties.toml, with the particles
-            //  written with the start time on a restart, and the object registered
-            //  with the mesh; false (the library freed, the object inactive and not
-            //  registered) if it neither has particles nor seeds any
+            //- The library from the case's vpmProperties.toml, with a restart's
+            //  particles, registered with the mesh; false (the library freed, the
+            //  object inactive) if it neither has particles nor seeds any
             bool createLibrary(const fileName& config);
 
-            //- Stop unless the run is serial and the mesh 2D in the x-y plane
+            //- Stop unless the run is serial and the mesh 2D in the x-y plane;
+            //  the library's components and description to the log
             void checkCase(const fileName& config) const;
-
-            //- The library's active components and description, to the log
             void describe();
 
             //- Utilde's schemes, solvers and relaxation factors from U's where the
-            //  case gives none (splitVelocityNumerics.C); again at each step if the
-            //  dictionaries were re-read (numericsInherited false)
+            //  case gives none (splitVelocityNumerics.C), again at a step whose
+            //  re-read dictionaries lost an entry taken (numericsInherited false)
             void inheritNumerics();
-
-            //- Whether every entry inheritNumerics took is still there
             bool numericsInherited() const;
 
             //- u~ (read on a restart from a time this solver wrote), u^, phi^ and
-            //  the face force
+            //  the face force; the components' switches and their fields
             void createFields();
-
-            //- The components' switches, and the fields of those that are on
             void readComponents();
 
-            //- Register the library's point sets: cell and face centres (and,
-            //  compressible, cell centres with the gradient)
+            //- The library's point sets: cell and face centres (and, compressible,
+            //  cell centres with the gradient); the seeding line and the cells it
+            //  reads; the library's state written with the start time, if any
             void createPointSets();
-
-            //- Register the library's segment set: owner -> neighbour of internal
-            //  faces, owner -> face centre on fixed-pressure patches
-            void createSegmentSet();
-
-            //- The seeding line and the cells it reads
             void createSeeding();
-
-            //- The library's state written with the start time, if any
             void readState();
 
             //- u^ at the start, then u~ = u - u^ (or u~ = U and u = U + u^, the
@@ -323,92 +193,29 @@ class splitVelocity
 
             //- Whether the [[vortex]] particles are added to the case's initial U
             //  ([initial] vortex; auto: from U's circulation around the particles
-            //  against theirs)
+            //  against theirs); the seeding's relative threshold from the start's
+            //  mesh vorticity
             bool initialVortexSuperposed() const;
-
-            //- The scales of the blow-up check (checkHealth) from the start, with
-            //  u^ evaluated
-            void setHealthScales();
-
-            //- The seeding's relative threshold from the start's mesh vorticity
             void seedingReference();
 
 
-        // Writing (splitVelocityReport.C)
-
-            //- The mark of a time being written: timePath/uniform/vpmWriting
-            static fileName writingMark(const fileName& timePath);
-
-        // The library (splitVelocity.C)
+        // The library and the case's files (splitVelocity.C, splitVelocityReport.C)
 
             //- The particle solver (the object must be active)
-            vpm::Solver& solver()
-            {
-                return *vpm_();
-            }
+            inline vpm::Solver& solver();
+            inline const vpm::Solver& solver() const;
 
-            const vpm::Solver& solver() const
-            {
-                return *vpm_();
-            }
-
-            //- The result of a library call, f(); the library's error (a
-            //  rust::Error naming the call and the cause) stops the run with a
-            //  FatalError that says what was asked for
+            //- vpmLibrary::call at this run's time
             template<class Call>
-            auto call(const char* what, const Call& f) const -> decltype(f())
-            {
-                try
-                {
-                    return f();
-                }
-                catch (const rust::Error& err)
-                {
-                    libraryError(what, err);
-                }
-            }
-
-            //- Stop the run with a library error (what was asked for, and the
-            //  library's message)
-            [[noreturn]] void libraryError
-            (
-                const char* what,
-                const rust::Error& err
-            ) const;
-
-            //- A read-only or writable view of doubles, for the library
-            static rust::Slice<const double> input(const std::vector<double>& v)
-            {
-                return rust::Slice<const double>(v.data(), v.size());
-            }
-
-            static rust::Slice<const double> input(const UList<scalar>& v)
-            {
-                return rust::Slice<const double>(v.cdata(), size_t(v.size()));
-            }
-
-            static rust::Slice<double> output(std::vector<double>& v)
-            {
-                return rust::Slice<double>(v.data(), v.size());
-            }
-
-            static rust::Slice<double> output(UList<scalar>& v)
-            {
-                return rust::Slice<double>(v.data(), size_t(v.size()));
-            }
-
-            //- x, y of a list of points
-            static void xy
-            (
-                const UList<point>& pts,
-                std::vector<double>& x,
-                std::vector<double>& y
-            );
+            auto call(const char* what, const Call& f) const -> decltype(f());
 
             //- The case's constant/vpmProperties.toml as an absolute path (the -case
             //  directory's, or the undecomposed case's for a processor directory
             //  without one)
             static fileName configFile(const Time& runTime);
+
+            //- The mark of a time being written: timePath/uniform/vpmWriting
+            static fileName writingMark(const fileName& timePath);
 
 
         // The particle field on the mesh (splitVelocityParticles.C)
@@ -420,18 +227,8 @@ class splitVelocity
 
         // Boundary conditions (splitVelocityFields.C)
 
-            //- Patch field types of u~ from those of u (FatalError for unsupported
-            //  ones)
-            wordList UtildePatchTypes();
-
-            //- u~_b = u_b - u^_b on fixed-value patches; on mixed ones, u's fraction
-            //  and gradient with u~_ref = u_ref - u^_b
+            //- u~'s boundary values from u's and u^'s (boundaries_)
             void constrainUtilde();
-
-            //- On a mixed or directionMixed patch: u~ takes u's fraction and
-            //  gradient, with u~_ref = u_ref - u^_b
-            template<class MixedPatch>
-            void followMixed(const label patchi);
 
             //- Set phi~ on slip and symmetry patches to -phi^ (zero total normal flux)
             void constrainFlux(surfaceScalarField& phiHbyA) const;
@@ -448,27 +245,10 @@ class splitVelocity
         // Face forces (splitVelocityForces.C)
 
             //- The face force (and, compressible, the face Laplacian and the cell
-            //  acceleration) from the latest particle evaluation and the current u~
+            //  acceleration a, evaluateCellAcceleration) from the latest particle
+            //  evaluation and the current u~
             void faceSources();
-
-            //- u~ (x and y) at the two ends of every segment
-            void segmentEndsUtilde
-            (
-                std::vector<double>& ua,
-                std::vector<double>& va,
-                std::vector<double>& ub,
-                std::vector<double>& vb
-            ) const;
-
-            //- Compressible: a at the cell centres, with the current u~
             void evaluateCellAcceleration();
-
-            //- Line integrals along the segments -> face values x deltaCoeff x |S_f|
-            void toFaces
-            (
-                const std::vector<double>& lineIntegral,
-                surfaceScalarField& faceValue
-            ) const;
 
             //- Compressible: the momentum face force rho_f a.d|S_f|/(n.d)
             //  + mu_f Lap(u^)... [kg m/s2], the analogue of snGrad(p)*magSf
@@ -478,37 +258,15 @@ class splitVelocity
                 const volScalarField& muEff
             ) const;
 
-            //- The cell-centred force of a face force (momentumFaceForce) [kg/m2/s2]:
-            //  the vector whose components along the segments owner -> neighbour best
-            //  fit the face force's line integrals (least squares, weights
-            //  |S_f|/|d|^2). The same as fvc::reconstruct on orthogonal cells off the
-            //  boundary (walls, with no segment, do not count as a zero force); on
-            //  sliver cells whose face normals are nearly parallel it stays bounded,
-            //  where reconstruct does not
-            tmp<volVectorField> cellForce(const surfaceScalarField& faceForce) const;
-
-            //- The inverse of cellForce's least-squares matrix (mesh only; built at
-            //  the first call)
-            const symmTensorField& cellForceInverse() const;
-
-            //- With the debug switch, at write times: cellForce's result,
-            //  fvc::reconstruct of the same face force and (compressible) rho a from
-            //  the particles
+            //- With the debug switch, at write times: faceFits::cellForce's result
+            //  (vpmCellForce), fvc::reconstruct of the same face force
+            //  (vpmCellForceReconstruct) and, compressible, rho a from the particles
+            //  (vpmCellRhoA)
             void writeCellForceChecks
             (
                 const volVectorField& cellF,
                 const surfaceScalarField& faceForce
             ) const;
-
-            //- fvc::reconstruct of a face flux (the vector whose normal components
-            //  best fit flux/|S_f|), with the empty direction of a 2D mesh made
-            //  invertible cell by cell. On a mesh of parallelograms (27 degrees)
-            //  fvc::reconstruct of fvc::flux(U) came out wrong at every other cell
-            //  (v = 8,600 m/s for U = 174 m/s; v1912's inv(tensorField) handles the
-            //  empty direction by a test on the first cell only, the likely cause,
-            //  not traced further), and the particles, moving with it, left the
-            //  vortex in one step (tests/test_cell_force.py)
-            tmp<volVectorField> reconstructFlux(const surfaceScalarField& flux) const;
 
 
         // Compressible energy (splitVelocityEnergy.C)
@@ -526,32 +284,17 @@ class splitVelocity
         // Seeding (splitVelocitySeeding.C)
 
             //- After seeding: u^ and phi^ with the new particles, the difference
-            //  taken out of u~ and phi~ at every stored time level
+            //  taken out of u~ and phi~ at every stored time level; (curl u~).z of
+            //  one cell, Gauss linear as fvc::curl [1/s]
             void transferSeeded();
-
-            //- (curl u~).z of one cell, Gauss linear as fvc::curl [1/s]
             scalar curlZ(const label celli) const;
-
-
-        // Health checks (splitVelocityReport.C)
-
-            //- Stop with a message naming the cell if a magnitude is not finite or
-            //  beyond the bound
-            void checkField
-            (
-                const word& name,
-                const scalarField& magnitude,
-                const scalar bound
-            ) const;
 
 
 public:
 
-    //- Runtime type information, for the debug switch: with
-    //  DebugSwitches { splitVelocity 1; } in controlDict, cellForce also writes, at the
-    //  write times, vpmCellForce, fvc::reconstruct of the same face force
-    //  (vpmCellForceReconstruct) and, compressible, rho a at the cell centres from the
-    //  particles (vpmCellRhoA): the fields tests/test_cell_force.py compares
+    //- Runtime type information, for the debug switch: with DebugSwitches
+    //  { splitVelocity 1; } in controlDict, the write times get writeCellForceChecks'
+    //  fields, which tests/test_cell_force.py compares
     ClassName("splitVelocity");
 
 
@@ -585,52 +328,25 @@ public:
         static void checkStartWritten(const Time& runTime);
 
 
-        // Access
+        // Access (splitVelocityI.H)
 
-            //- Is the coupling on?
-            bool active() const
-            {
-                return vpm_.valid();
-            }
+            //- Is the coupling on? Did the run start from a time this solver
+            //  wrote (Utilde, phiTilde)? Compressible: is the energy source on
+            //  ([sources] energy)?
+            inline bool active() const;
+            inline bool restarted() const;
+            inline bool energySourceOn() const;
 
-            //- Did the run start from a time this solver wrote (Utilde and phiTilde
-            //  read)?
-            bool restarted() const
-            {
-                return restarted_;
-            }
+            //- The split fields, and the face force (the analogue of
+            //  snGrad(p)*magSf [m3/s2])
+            inline volVectorField& Utilde();
+            inline surfaceScalarField& phiTilde();
+            inline const volVectorField& Uhat() const;
+            inline const surfaceScalarField& phiHat() const;
+            inline const surfaceScalarField& faceForce() const;
 
-            //- Compressible: is the energy source on ([sources] energy)?
-            bool energySourceOn() const
-            {
-                return active() && energySource_;
-            }
-
-            volVectorField& Utilde()
-            {
-                return *UtildePtr_;
-            }
-
-            surfaceScalarField& phiTilde()
-            {
-                return *phiTildePtr_;
-            }
-
-            const volVectorField& Uhat() const
-            {
-                return *UhatPtr_;
-            }
-
-            const surfaceScalarField& phiHat() const
-            {
-                return *phiHatPtr_;
-            }
-
-            //- The face force, the analogue of snGrad(p)*magSf [m3/s2]
-            const surfaceScalarField& faceForce() const
-            {
-                return *faceForcePtr_;
-            }
+            //- The particles' enthalpy dip (the coupling must be active)
+            inline const particleEnthalpyDip& enthalpyDip() const;
 
             //- The active coupling on this mesh (registered with it under
             //  splitVelocity::typeName), or null: what the vpmDip scheme reads
@@ -683,8 +399,8 @@ public:
                 const surfaceScalarField& rAUf
             ) const;
 
-            //- Incompressible, after the pressure equation: Ut (HbyA - rAU grad(p))
-            //  += rAU times the face force reconstructed
+            //- Incompressible, after the pressure equation: Ut += rAU times the
+            //  face force reconstructed (Ut = HbyA - rAU grad(p))
             void addForce(volVectorField& Ut, const volScalarField& rAU) const;
 
             //- Foam::constrainHbyA for the equation of Ut, with the velocity's own
@@ -701,10 +417,8 @@ public:
             tmp<surfaceScalarField> totalFlux(const surfaceScalarField& phiTilde) const;
 
             //- Compressible, after the pressure equation: phi~ = phi - rho_f phi^ of
-            //  the total mass flux phi
+            //  the total mass flux phi. correctU: u = u~ + u^ (U's fixed values kept)
             void correctPhiTilde(const surfaceScalarField& phi);
-
-            //- u = u~ + u^ (U's fixed-value patches keep u_b)
             void correctU();
 
             //- Compressible, with energySourceOn(): EEqn -= energySource; with
@@ -736,11 +450,9 @@ public:
                 const volScalarField& rho
             );
 
-            //- The options' constraints on the momentum equation,
-            //  fvOptions.constrain(UEqn) in stock
+            //- The options' constraints on the momentum equation and corrections
+            //  of the velocity: fvOptions.constrain(UEqn), fvOptions.correct(U)
             void constrainOptions(fv::optionList& fvOptions, fvVectorMatrix& UEqn);
-
-            //- The options' corrections of the velocity, fvOptions.correct(U) in stock
             void correctOptions(fv::optionList& fvOptions);
 
 
@@ -756,34 +468,12 @@ public:
                 volScalarField* dpdt
             ) const;
 
-            //- After the energy equation: stop, naming the cell, where he is not
-            //  finite or below its value at T = 1 K (before the thermo turns it into a
-            //  negative temperature without saying where)
+            //- After the energy equation: blowUpCheck::checkEnergy
             void checkEnergy
             (
                 const volScalarField& he,
                 const volScalarField& heAtOneKelvin
             ) const;
-
-
-        // The particles' enthalpy dip, for the vpmDip scheme (splitVelocityEnergy.C)
-
-            //- Do the particles carry the core's enthalpy dip (rust_vpm::dip)?
-            bool hasEnthalpyDip() const;
-
-            //- The particles' enthalpy dip h^ [J/kg] at the cell centres (and at the
-            //  boundary faces), and its face values at the internal faces: those whose
-            //  flux difference is the derivative of h^ at the cell centres, where point
-            //  values of h^ would lag (rust_vpm::dip; docs/coupling.md, "The core's
-            //  thermodynamic dip"). Evaluated once per particle move.
-            const volScalarField& cellEnthalpyDip() const;
-            const scalarField& faceEnthalpyDip() const;
-
-            //- The internal faces in a uniform orthogonal lattice along their normal,
-            //  to 1%: the face orthogonal, midway between the cell centres, and both
-            //  cells as wide along the normal as the centres are apart. Only there do
-            //  the face values' sums hold; faceEnthalpyDip is zero on the other faces.
-            const boolList& dipLatticeFaces() const;
 
 
         // Output (splitVelocityReport.C)
@@ -792,15 +482,10 @@ public:
             //  centres
             tmp<volVectorField> vorticity() const;
 
-            //- The per-step health check of U, Utilde, p (and rho)
-            void checkHealth() const;
-
-            //- At a write time, before runTime.write(): mark the time incomplete
-            //  (uniform/vpmWriting) until write() has written the particles
+            //- At a write time, before runTime.write(), beginWrite marks the time
+            //  incomplete (uniform/vpmWriting); after it, write writes Uhat,
+            //  vorticity, vorticityHat and the particles, then removes the mark
             void beginWrite() const;
-
-            //- Write Utilde, Uhat, vorticity, vorticityHat and the particles at write
-            //  times, then remove beginWrite's mark
             void write();
 
             //- One log line per step: particles, max|u^|, time in the library
@@ -809,5 +494,7 @@ public:
 
 
 } // End namespace Foam
+
+#include "splitVelocityI.H"
 
 #endif

@@ -7,11 +7,6 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
-#include "basicSymmetryFvPatchField.H"
-#include "zeroGradientFvPatchField.H"
-#include "fixedValueFvPatchField.H"
-#include "mixedFvPatchFields.H"
-#include "directionMixedFvPatchFields.H"
 #include "fvcCurl.H"
 #include "constrainHbyA.H"
 #include "fixedFluxExtrapolatedPressureFvPatchScalarField.H"
@@ -25,7 +20,8 @@ void Foam::splitVelocity::createFields()
     // A restart from a time this solver wrote reads Utilde and phiTilde (with their old
     // times, Utilde_0 and phiTilde_0, which the backward scheme and ddtCorr need), so it
     // reproduces the uninterrupted run; otherwise u~ = u - u^ (initialiseUtilde)
-    const wordList UtildeTypes(UtildePatchTypes());
+    boundaries_.reset(new splitBoundaryConditions(U_));
+    const wordList& UtildeTypes = boundaries_->UtildeTypes();
     IOobject UtildeIO
     (
         "Utilde",
@@ -264,103 +260,15 @@ bool Foam::splitVelocity::initialVortexSuperposed() const
 }
 
 
-Foam::wordList Foam::splitVelocity::UtildePatchTypes()
-{
-    const volVectorField::Boundary& Ub = U_.boundaryField();
-    wordList types(Ub.size());
-    forAll(Ub, patchi)
-    {
-        const fvPatchVectorField& pf = Ub[patchi];
-        // The fixedValue family (noSlip, uniformFixedValue, timeVaryingMapped,
-        // flowRateInletVelocity, turbulentInlet...)
-        if (isA<fixedValueFvPatchVectorField>(pf))
-        {
-            types[patchi] = "fixedValue";
-            fixedValuePatches_.append(patchi);
-        }
-        // The mixed families (inletOutlet, freestream, freestreamVelocity, and
-        // pressureInletOutletVelocity's directionMixed): u~ gets a plain mixed
-        // condition whose coefficients follow u's at every step (constrainUtilde)
-        else if (isA<mixedFvPatchVectorField>(pf))
-        {
-            types[patchi] = mixedFvPatchVectorField::typeName;
-            mixedPatches_.append(patchi);
-        }
-        else if (isA<directionMixedFvPatchVectorField>(pf))
-        {
-            types[patchi] = directionMixedFvPatchVectorField::typeName;
-            directionMixedPatches_.append(patchi);
-        }
-        else if (isA<zeroGradientFvPatchVectorField>(pf))
-        {
-            types[patchi] = zeroGradientFvPatchVectorField::typeName;
-        }
-        else if (isA<basicSymmetryFvPatchField<vector>>(pf))
-        {
-            types[patchi] = pf.type();
-            slipPatches_.append(patchi);
-        }
-        else if (polyPatch::constraintType(pf.patch().patch().type()))
-        {
-            types[patchi] = pf.type();
-        }
-        else
-        {
-            FatalErrorInFunction
-                << "patch " << pf.patch().name() << ": velocity condition '"
-                << pf.type() << "' is not supported by the split-velocity method."
-                << nl << "    Supported: the fixedValue family (noSlip,"
-                << " flowRateInletVelocity, turbulentInlet...), the mixed family"
-                << " (inletOutlet, freestream, freestreamVelocity...),"
-                << " directionMixed (pressureInletOutletVelocity), zeroGradient,"
-                << " slip/symmetry/symmetryPlane, and constraint patches."
-                << exit(FatalError);
-        }
-    }
-    return types;
-}
-
-
-template<class MixedPatch>
-void Foam::splitVelocity::followMixed(const label patchi)
-{
-    const MixedPatch& Up = refCast<const MixedPatch>(U_.boundaryField()[patchi]);
-    MixedPatch& Utp = refCast<MixedPatch>(UtildePtr_->boundaryFieldRef()[patchi]);
-    Utp.refValue() = Up.refValue() - UhatPtr_().boundaryField()[patchi];
-    Utp.refGrad() = Up.refGrad();
-    Utp.valueFraction() = Up.valueFraction();
-    Utp.evaluate();
-}
-
-
 void Foam::splitVelocity::constrainUtilde()
 {
-    volVectorField& Ut = *UtildePtr_;
-    const volVectorField::Boundary& Uhatb = UhatPtr_().boundaryField();
-    for (const label patchi : fixedValuePatches_)
-    {
-        Ut.boundaryFieldRef()[patchi] == U_.boundaryField()[patchi] - Uhatb[patchi];
-    }
-
-    // A mixed condition on u, u_b = f u_ref + (1 - f)(u_P + g/delta), holds for u~ with
-    // u~_ref = u_ref - u^_b, the same fraction f (u's own, which inletOutlet and
-    // pressureInletOutletVelocity set from the total flux phi) and the same gradient:
-    // where u is fixed, u~ + u^ is; where it is zero-gradient, u~ is, as on zeroGradient
-    // patches (the gradient of u^ across the face is not added)
-    for (const label patchi : mixedPatches_)
-    {
-        followMixed<mixedFvPatchVectorField>(patchi);
-    }
-    for (const label patchi : directionMixedPatches_)
-    {
-        followMixed<directionMixedFvPatchVectorField>(patchi);
-    }
+    boundaries_->constrain(U_, *UhatPtr_, *UtildePtr_);
 }
 
 
 void Foam::splitVelocity::constrainFlux(surfaceScalarField& phiHbyA) const
 {
-    for (const label patchi : slipPatches_)
+    for (const label patchi : boundaries_->slipPatches())
     {
         phiHbyA.boundaryFieldRef()[patchi] = -phiHat().boundaryField()[patchi];
         if (rho_)
@@ -378,7 +286,7 @@ void Foam::splitVelocity::addHatFlux
 ) const
 {
     phiHbyA += rhof*phiHat();
-    for (const label patchi : slipPatches_)
+    for (const label patchi : boundaries_->slipPatches())
     {
         phiHbyA.boundaryFieldRef()[patchi] = Zero;
     }

@@ -1,73 +1,17 @@
 /*---------------------------------------------------------------------------*\
     splitVelocity: the momentum source as face forces. The line integrals of the
     particles' source along the face segments turned into face forces (the analogue
-    of snGrad(p)|S_f|), their share of phiHbyA, and the two cell-centred fits of a
-    face force or flux: cellForce and reconstructFlux.
+    of snGrad(p)|S_f|), their share of phiHbyA and of the momentum equation (through
+    the cell-centred fits of faceFits.H).
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
-#include "extrapolatedCalculatedFvPatchField.H"
 #include <vector>
 
-// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
-
-namespace
-{
-
-//- Invert each cell's least-squares matrix in place. The mesh's empty directions (z
-//  of a one-cell-thick mesh) have no faces in the sums: a unit diagonal there makes the
-//  matrix invertible and leaves the result's component along them zero
-void invertInPlane(Foam::symmTensorField& M, const Foam::fvMesh& mesh)
-{
-    const Foam::Vector<Foam::label>& solD = mesh.solutionD();
-    Foam::symmTensor emptyDiag(Foam::Zero);
-    emptyDiag.xx() = solD.x() < 0 ? 1 : 0;
-    emptyDiag.yy() = solD.y() < 0 ? 1 : 0;
-    emptyDiag.zz() = solD.z() < 0 ? 1 : 0;
-    forAll(M, celli)
-    {
-        M[celli] = Foam::inv(M[celli] + emptyDiag);
-    }
-}
-
-} // End anonymous namespace
-
+// The library's slices and point lists, unqualified (vpmLibrary.H)
+namespace Foam { using namespace vpmLibrary; }
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
-
-void Foam::splitVelocity::segmentEndsUtilde
-(
-    std::vector<double>& ua,
-    std::vector<double>& va,
-    std::vector<double>& ub,
-    std::vector<double>& vb
-) const
-{
-    const volVectorField& Ut = *UtildePtr_;
-    const labelUList& own = mesh_.owner();
-    const labelUList& nei = mesh_.neighbour();
-    forAll(segmentFace_, s)
-    {
-        const label patchi = segmentPatch_[s];
-        const label facei = segmentFace_[s];
-        vector Ua, Ub;
-        if (patchi < 0)
-        {
-            Ua = Ut[own[facei]];
-            Ub = Ut[nei[facei]];
-        }
-        else
-        {
-            Ua = Ut[mesh_.boundary()[patchi].faceCells()[facei]];
-            Ub = Ut.boundaryField()[patchi][facei];
-        }
-        ua[s] = Ua.x();
-        va[s] = Ua.y();
-        ub[s] = Ub.x();
-        vb[s] = Ub.y();
-    }
-}
-
 
 void Foam::splitVelocity::evaluateCellAcceleration()
 {
@@ -100,9 +44,9 @@ void Foam::splitVelocity::evaluateCellAcceleration()
 
 void Foam::splitVelocity::faceSources()
 {
-    const label nSeg = segmentFace_.size();
+    const label nSeg = segments_->size();
     std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
-    segmentEndsUtilde(ua, va, ub, vb);
+    segments_->ends(*UtildePtr_, ua, va, ub, vb);
     std::vector<double> laplacianIntegral(rho_ && laplacian_ ? nSeg : 0);
     if (rho_)
     {
@@ -114,14 +58,14 @@ void Foam::splitVelocity::faceSources()
             {
                 solver().segment_set_acceleration
                 (
-                    segmentSet_, input(ua), input(va), input(ub), input(vb),
+                    segments_->set(), input(ua), input(va), input(ub), input(vb),
                     output(lineIntegral)
                 );
                 if (laplacian_)
                 {
                     solver().segment_set_laplacian
                     (
-                        segmentSet_, output(laplacianIntegral)
+                        segments_->set(), output(laplacianIntegral)
                     );
                 }
             }
@@ -136,7 +80,7 @@ void Foam::splitVelocity::faceSources()
             {
                 solver().segment_set_sources
                 (
-                    segmentSet_, input(ua), input(va), input(ub), input(vb),
+                    segments_->set(), input(ua), input(va), input(ub), input(vb),
                     output(lineIntegral)
                 );
             }
@@ -149,38 +93,10 @@ void Foam::splitVelocity::faceSources()
 
     // Face force = (integral of f along the segment) x deltaCoeff x |S_f|: what
     // snGrad(p)|S_f| is for p, with the coefficients the pressure Laplacian uses
-    toFaces(lineIntegral, *faceForcePtr_);
+    segments_->toFaces(lineIntegral, *faceForcePtr_);
     if (faceLaplacianPtr_.valid())
     {
-        toFaces(laplacianIntegral, *faceLaplacianPtr_);
-    }
-}
-
-
-void Foam::splitVelocity::toFaces
-(
-    const std::vector<double>& lineIntegral,
-    surfaceScalarField& faceValue
-) const
-{
-    faceValue = dimensionedScalar(faceValue.dimensions(), Zero);
-    const surfaceScalarField& magSf = mesh_.magSf();
-    const surfaceScalarField& nonOrthDeltaCoeffs = mesh_.nonOrthDeltaCoeffs();
-    forAll(segmentFace_, s)
-    {
-        const label patchi = segmentPatch_[s];
-        const label facei = segmentFace_[s];
-        if (patchi < 0)
-        {
-            faceValue[facei] =
-                lineIntegral[s]*nonOrthDeltaCoeffs[facei]*magSf[facei];
-        }
-        else
-        {
-            const fvPatch& fp = mesh_.boundary()[patchi];
-            faceValue.boundaryFieldRef()[patchi][facei] =
-                lineIntegral[s]*fp.deltaCoeffs()[facei]*fp.magSf()[facei];
-        }
+        segments_->toFaces(laplacianIntegral, *faceLaplacianPtr_);
     }
 }
 
@@ -199,45 +115,6 @@ Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
 }
 
 
-const Foam::symmTensorField& Foam::splitVelocity::cellForceInverse() const
-{
-    // The fit's matrix sum_f |S_f| d d/|d|^2 depends on the (static) mesh only: built and
-    // inverted at the first call
-    if (cellForceInverse_.valid())
-    {
-        return *cellForceInverse_;
-    }
-    const vectorField& C = mesh_.C().primitiveField();
-    const labelUList& own = mesh_.owner();
-    const labelUList& nei = mesh_.neighbour();
-    cellForceInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
-    symmTensorField& M = *cellForceInverse_;
-    forAll(nei, facei)
-    {
-        const vector d = C[nei[facei]] - C[own[facei]];
-        const symmTensor wdd = mesh_.magSf()[facei]*sqr(d)/magSqr(d);
-        M[own[facei]] += wdd;
-        M[nei[facei]] += wdd;
-    }
-    forAll(mesh_.boundary(), patchi)
-    {
-        const fvPatch& fp = mesh_.boundary()[patchi];
-        if (fp.coupled() || !p_.boundaryField()[patchi].fixesValue())
-        {
-            continue;
-        }
-        const labelUList& fc = fp.faceCells();
-        forAll(fc, i)
-        {
-            const vector d = fp.Cf()[i] - C[fc[i]];
-            M[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
-        }
-    }
-    invertInPlane(M, mesh_);
-    return M;
-}
-
-
 void Foam::splitVelocity::writeCellForceChecks
 (
     const volVectorField& cellF,
@@ -245,7 +122,7 @@ void Foam::splitVelocity::writeCellForceChecks
 ) const
 {
     cellF.write();
-    volVectorField reconstructed(reconstructFlux(faceForce));
+    volVectorField reconstructed(fits_->reconstructFlux(faceForce));
     reconstructed.rename("vpmCellForceReconstruct");
     reconstructed.write();
     if (rho_ && accelerationPtr_.valid())
@@ -259,131 +136,6 @@ void Foam::splitVelocity::writeCellForceChecks
         rhoA.primitiveFieldRef() = rho_->primitiveField()*accelerationPtr_().field();
         rhoA.write();
     }
-}
-
-
-Foam::tmp<Foam::volVectorField> Foam::splitVelocity::cellForce
-(
-    const surfaceScalarField& faceForce
-) const
-{
-    // Face force F_f = I_f |S_f| / (n.d) with I_f the line integral of the force along
-    // d (toFaces); each cell takes the A minimising sum_f |S_f|/|d|^2 (A.d - I_f)^2 over
-    // its segments. With d = |d| n this is reconstruct's sum S S/|S| and sum S F/|S|;
-    // at the BVI's H-grid leading edge (non-orthogonality 79 deg, three of a cell's
-    // four normals along x) reconstruct amplified the face force 1e4-fold across them
-    // (1.4e7 N/m3 against rho a = 900; cases/bvi-naca0012/README.md), the segments
-    // span both directions. Faces without a segment (walls, fixed-velocity inlets) say
-    // nothing about A, where reconstruct read them as a zero normal force.
-    const symmTensorField& Minv = cellForceInverse();
-    const vectorField& C = mesh_.C().primitiveField();
-    const labelUList& own = mesh_.owner();
-    const labelUList& nei = mesh_.neighbour();
-    vectorField b(mesh_.nCells(), Zero);
-    forAll(nei, facei)
-    {
-        const vector d = C[nei[facei]] - C[own[facei]];
-        const scalar wI =
-            faceForce[facei]/mesh_.nonOrthDeltaCoeffs()[facei]/magSqr(d);
-        b[own[facei]] += wI*d;
-        b[nei[facei]] += wI*d;
-    }
-    forAll(mesh_.boundary(), patchi)
-    {
-        const fvPatch& fp = mesh_.boundary()[patchi];
-        if (fp.coupled() || !p_.boundaryField()[patchi].fixesValue())
-        {
-            continue;
-        }
-        const labelUList& fc = fp.faceCells();
-        const scalarField& Fp = faceForce.boundaryField()[patchi];
-        forAll(fc, i)
-        {
-            const vector d = fp.Cf()[i] - C[fc[i]];
-            b[fc[i]] += Fp[i]/fp.deltaCoeffs()[i]/magSqr(d)*d;
-        }
-    }
-
-    tmp<volVectorField> tF
-    (
-        new volVectorField
-        (
-            IOobject("vpmCellForce", mesh_.time().timeName(), mesh_),
-            mesh_,
-            dimensionedVector(faceForce.dimensions()/dimArea, Zero)
-        )
-    );
-    tF.ref().primitiveFieldRef() = Minv & b;
-    if (debug && mesh_.time().writeTime())
-    {
-        writeCellForceChecks(tF(), faceForce);
-    }
-    return tF;
-}
-
-
-Foam::tmp<Foam::volVectorField> Foam::splitVelocity::reconstructFlux
-(
-    const surfaceScalarField& flux
-) const
-{
-    const labelUList& own = mesh_.owner();
-    const labelUList& nei = mesh_.neighbour();
-    const surfaceVectorField& Sf = mesh_.Sf();
-    const surfaceScalarField& magSf = mesh_.magSf();
-    const bool first = !reconstructInverse_.valid();
-    if (first)
-    {
-        reconstructInverse_.reset(new symmTensorField(mesh_.nCells(), Zero));
-    }
-    symmTensorField& Minv = *reconstructInverse_;
-    vectorField b(mesh_.nCells(), Zero);
-    forAll(nei, facei)
-    {
-        const vector w = Sf[facei]/magSf[facei];
-        if (first)
-        {
-            const symmTensor SS = sqr(Sf[facei])/magSf[facei];
-            Minv[own[facei]] += SS;
-            Minv[nei[facei]] += SS;
-        }
-        b[own[facei]] += w*flux[facei];
-        b[nei[facei]] += w*flux[facei];
-    }
-    forAll(mesh_.boundary(), patchi)
-    {
-        // Empty patches have no faces here
-        const labelUList& fc = mesh_.boundary()[patchi].faceCells();
-        const vectorField& Sp = Sf.boundaryField()[patchi];
-        const scalarField& magSp = magSf.boundaryField()[patchi];
-        const scalarField& fp = flux.boundaryField()[patchi];
-        forAll(fp, i)
-        {
-            if (first)
-            {
-                Minv[fc[i]] += sqr(Sp[i])/magSp[i];
-            }
-            b[fc[i]] += Sp[i]/magSp[i]*fp[i];
-        }
-    }
-    if (first)
-    {
-        invertInPlane(Minv, mesh_);
-    }
-
-    tmp<volVectorField> tU
-    (
-        new volVectorField
-        (
-            IOobject("reconstruct(" + flux.name() + ')', mesh_.time().timeName(), mesh_),
-            mesh_,
-            dimensioned<vector>(flux.dimensions()/dimArea, Zero),
-            extrapolatedCalculatedFvPatchField<vector>::typeName
-        )
-    );
-    tU.ref().primitiveFieldRef() = Minv & b;
-    tU.ref().correctBoundaryConditions();
-    return tU;
 }
 
 
@@ -426,7 +178,11 @@ void Foam::splitVelocity::updateMomentumForce
     cellMomentumForcePtr_.clear();
     if (gaussGradp_)
     {
-        cellMomentumForcePtr_.reset(cellForce(*momentumForcePtr_).ptr());
+        cellMomentumForcePtr_.reset(fits_->cellForce(*momentumForcePtr_).ptr());
+        if (debug && mesh_.time().writeTime())
+        {
+            writeCellForceChecks(*cellMomentumForcePtr_, *momentumForcePtr_);
+        }
     }
 }
 
@@ -444,13 +200,13 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::momentumForce
     {
         // The particle source as a face force (reconstructed), the pressure by its
         // cell gradient as in stock pisoFoam (see addForce)
-        return reconstructFlux(faceForce()) - fvc::grad(p);
+        return fits_->reconstructFlux(faceForce()) - fvc::grad(p);
     }
     if (gaussGradp_)
     {
         return *cellMomentumForcePtr_ - fvc::grad(p);
     }
-    return reconstructFlux(*momentumForcePtr_ - fvc::snGrad(p)*mesh_.magSf());
+    return fits_->reconstructFlux(*momentumForcePtr_ - fvc::snGrad(p)*mesh_.magSf());
 }
 
 
@@ -493,7 +249,7 @@ void Foam::splitVelocity::addForce
     // The face force is the one phiHbyA carries divided back, (rAU_f F)/rAU_f, as this
     // term has always been computed; F itself differs from it by round-off.
     const surfaceScalarField rAUf(fvc::interpolate(rAU));
-    Ut += rAU*reconstructFlux(rAUf*faceForce()/rAUf);
+    Ut += rAU*fits_->reconstructFlux(rAUf*faceForce()/rAUf);
 }
 
 

@@ -179,6 +179,51 @@ void inheritFields
     }
 }
 
+// The compressible energy source's viscous term (splitVelocityEnergy.C), which stock
+// rhoPimpleFoam has no scheme for: as the momentum equation's viscous term if the case
+// names one, else Gauss linear (what every stock tutorial uses there)
+void inheritEnergyViscousScheme
+(
+    Foam::dictionary& d,
+    const Foam::word& U,
+    Foam::DynamicList<Foam::string>& taken
+)
+{
+    using namespace Foam;
+    if (!d.isDict("divSchemes"))
+    {
+        return;
+    }
+    dictionary& div = d.subDict("divSchemes");
+    const word devRhoReff("div(devRhoReff)");
+    const dictionary::const_searcher def(div.csearch("default"));
+    const bool hasDefault =
+        def.found() && !def.ptr()->isDict()
+     && word(def.ptr()->stream()) != "none";
+    if (div.found(devRhoReff) || hasDefault)
+    {
+        return;
+    }
+    const word viscous("div(((rho*nuEff)*dev2(T(grad(" + U + ")))))");
+    const dictionary::const_searcher v(div.csearch(viscous));
+    if (v.found() && !v.ptr()->isDict())
+    {
+        div.add(new primitiveEntry(keyType(devRhoReff), v.ptr()->stream()));
+    }
+    else
+    {
+        div.add
+        (
+            new primitiveEntry
+            (
+                keyType(devRhoReff),
+                List<token>{token(word("Gauss")), token(word("linear"))}
+            )
+        );
+    }
+    taken.append(string("divSchemes/" + devRhoReff));
+}
+
 } // End anonymous namespace
 
 
@@ -238,38 +283,9 @@ void Foam::splitVelocity::inheritNumerics()
         {
             inheritSchemes(d, sub, U, Ut, taken);
         }
-        // The compressible energy source's viscous term (splitVelocityEnergy.C), which
-        // stock rhoPimpleFoam has no scheme for: as the momentum equation's viscous term
-        // if the case names one, else Gauss linear (what every stock tutorial uses there)
-        if (rho_ && d.isDict("divSchemes"))
+        if (rho_)
         {
-            dictionary& div = d.subDict("divSchemes");
-            const word devRhoReff("div(devRhoReff)");
-            const dictionary::const_searcher def(div.csearch("default"));
-            const bool hasDefault =
-                def.found() && !def.ptr()->isDict()
-             && word(def.ptr()->stream()) != "none";
-            if (!div.found(devRhoReff) && !hasDefault)
-            {
-                const word viscous("div(((rho*nuEff)*dev2(T(grad(" + U + ")))))");
-                const dictionary::const_searcher v(div.csearch(viscous));
-                if (v.found() && !v.ptr()->isDict())
-                {
-                    div.add(new primitiveEntry(keyType(devRhoReff), v.ptr()->stream()));
-                }
-                else
-                {
-                    div.add
-                    (
-                        new primitiveEntry
-                        (
-                            keyType(devRhoReff),
-                            List<token>{token(word("Gauss")), token(word("linear"))}
-                        )
-                    );
-                }
-                taken.append(string("divSchemes/" + devRhoReff));
-            }
+            inheritEnergyViscousScheme(d, U, taken);
         }
         if (taken.size())
         {

@@ -6,43 +6,14 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
-#include "emptyFvPatchFields.H"
 #include "OFstream.H"
 #include <cmath>
 #include <vector>
 
+// The library's slices and point lists, unqualified (vpmLibrary.H)
+namespace Foam { using namespace vpmLibrary; }
+
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
-
-void Foam::splitVelocity::setHealthScales()
-{
-    // Scales for the blow-up check (checkHealth), from the start: the largest |u| of the
-    // cells, of the boundary values (a lid, an inlet) and of the particles' u^, so that a
-    // case that starts from rest is not held to a zero scale; |p - p_mean| no less than
-    // the dynamic pressure 1/2 rho |u|^2 and, compressible, the acoustic rho c |u| of
-    // a flow started impulsively (c from the mean p and rho with gamma 1.4: a scale)
-    scalar UMax = gMax(mag(U_.primitiveField())());
-    forAll(U_.boundaryField(), patchi)
-    {
-        const fvPatchVectorField& Ub = U_.boundaryField()[patchi];
-        if (!isA<emptyFvPatchVectorField>(Ub) && Ub.size())
-        {
-            UMax = max(UMax, max(mag(Ub)));
-        }
-    }
-    reduce(UMax, maxOp<scalar>());
-    UMax = max(UMax, gMax(mag(UhatPtr_().primitiveField())()));
-    UScale_ = max(UMax, SMALL);
-    rhoScale_ = rho_ ? gMax(rho_->primitiveField()) : 1.0;
-    pRef_ = gAverage(p_.primitiveField());
-    pScale_ = gMax(mag(p_.primitiveField() - pRef_)());
-    pScale_ = max(pScale_, 0.5*sqr(UScale_)*rhoScale_);
-    if (rho_)
-    {
-        const scalar c = sqrt(1.4*max(pRef_, SMALL)/max(rhoScale_, SMALL));
-        pScale_ = max(pScale_, rhoScale_*c*UScale_);
-    }
-}
-
 
 void Foam::splitVelocity::readState()
 {
@@ -53,34 +24,6 @@ void Foam::splitVelocity::readState()
     if (isFile(state))
     {
         call(state.c_str(), [&]{ solver().read_state(state); });
-    }
-}
-
-
-void Foam::splitVelocity::checkField
-(
-    const word& name,
-    const scalarField& magnitude,
-    const scalar bound
-) const
-{
-    forAll(magnitude, celli)
-    {
-        const scalar m = magnitude[celli];
-        if (std::isfinite(m) && m <= bound)
-        {
-            continue;
-        }
-        const Time& runTime = mesh_.time();
-        FatalErrorInFunction
-            << "time " << runTime.timeName() << " (step " << runTime.timeIndex() << "): "
-            << name << " in cell " << celli << " at " << mesh_.C()[celli] << " is "
-            << (std::isfinite(m) ? "beyond the blow-up bound" : "not finite")
-            << " (|" << name << "| = " << m << ", bound " << bound << ", "
-            << healthBoundFactor_ << " x the largest at the start). "
-            << "The fields of this step are not written; last good time written: "
-            << (lastWrite_.empty() ? word("none (only the start)") : lastWrite_)
-            << exit(FatalError);
     }
 }
 
@@ -186,7 +129,6 @@ void Foam::splitVelocity::write()
     {
         return;
     }
-    lastWrite_ = mesh_.time().timeName();
     // (Utilde and phiTilde are written by runTime.write(), with their old times)
     UhatPtr_().write();
     tmp<volVectorField> w(vorticity());
@@ -204,21 +146,7 @@ void Foam::splitVelocity::write()
         call("write state", [&]{ solver().write_state(dir/"vpmState.toml"); });
     }
     rm(writingMark(mesh_.time().timePath()));
-}
-
-
-void Foam::splitVelocity::checkHealth() const
-{
-    // The first bad step stops the run, naming the field, the cell and where; nothing of
-    // it is written (the solver writes after report())
-    checkField("U", mag(U_.primitiveField())(), healthBoundFactor_*UScale_);
-    checkField("Utilde", mag(UtildePtr_().primitiveField())(), healthBoundFactor_*UScale_);
-    const scalarField dp(mag(p_.primitiveField() - pRef_));
-    checkField("p", dp, healthBoundFactor_*max(pScale_, VSMALL));
-    if (rho_)
-    {
-        checkField("rho", mag(rho_->primitiveField())(), healthBoundFactor_*rhoScale_);
-    }
+    health_.written(mesh_.time().timeName());
 }
 
 
@@ -228,7 +156,7 @@ void Foam::splitVelocity::report() const
     {
         return;
     }
-    checkHealth();
+    health_.check(U_, *UtildePtr_, p_, rho_);
     const size_t n = solver().particle_count();
     const size_t removed = solver().removed_count();
     const size_t remeshes = solver().remesh_count();

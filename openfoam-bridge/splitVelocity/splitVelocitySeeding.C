@@ -8,6 +8,9 @@
 #include "emptyFvPatch.H"
 #include <vector>
 
+// The library's slices and point lists, unqualified (vpmLibrary.H)
+namespace Foam { using namespace vpmLibrary; }
+
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
 void Foam::splitVelocity::createSeeding()

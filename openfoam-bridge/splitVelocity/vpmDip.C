@@ -67,12 +67,12 @@ class vpmDip
         }
     }
 
-    //- The coupling on this mesh (in its object registry), if its particles carry
-    //  a dip
-    const splitVelocity* source() const
+    //- The particles' dip of the coupling on this mesh (in its object registry),
+    //  if they carry one
+    const particleEnthalpyDip* source() const
     {
         const splitVelocity* vpm = splitVelocity::findActive(mesh());
-        return vpm && vpm->hasEnthalpyDip() ? vpm : nullptr;
+        return vpm && vpm->enthalpyDip().carried() ? &vpm->enthalpyDip() : nullptr;
     }
 
     //- The factor f with phi^ = f h^: 1, rho/c^2 or p/(rho c^2), at the cells
@@ -130,12 +130,12 @@ public:
     //- The rest's weights
     tmp<surfaceScalarField> weights(const volScalarField& vf) const
     {
-        const splitVelocity* vpm = source();
-        if (!vpm)
+        const particleEnthalpyDip* hHat = source();
+        if (!hHat)
         {
             return rest_().weights(vf);
         }
-        return rest_().weights(volScalarField("rest", vf - factor(vf)*vpm->cellEnthalpyDip()));
+        return rest_().weights(volScalarField("rest", vf - factor(vf)*hHat->cells()));
     }
 
     bool corrected() const
@@ -147,13 +147,13 @@ public:
     //  weights plus this correction is scheme(rest) + dip_f
     tmp<surfaceScalarField> correction(const volScalarField& vf) const
     {
-        const splitVelocity* vpm = source();
-        if (!vpm)
+        const particleEnthalpyDip* hHat = source();
+        if (!hHat)
         {
             return rest_().correction(vf);
         }
         const tmp<volScalarField> f(factor(vf));
-        const volScalarField dip("dip", f()*vpm->cellEnthalpyDip());
+        const volScalarField dip("dip", f()*hHat->cells());
         const volScalarField rest("rest", vf - dip);
         const tmp<surfaceScalarField> w(rest_().weights(rest));
         tmp<surfaceScalarField> tcorr
@@ -165,7 +165,7 @@ public:
             )
         );
         surfaceScalarField& corr = tcorr.ref();
-        const scalarField& hFace = vpm->faceEnthalpyDip();
+        const scalarField& hFace = hHat->faces();
         const scalarField fFace
         (
             surfaceInterpolationScheme<scalar>::interpolate
@@ -174,7 +174,7 @@ public:
             )().primitiveField()
         );
         // Off the uniform lattice the dip's face value is the named scheme's
-        const boolList& uniform = vpm->dipLatticeFaces();
+        const boolList& uniform = hHat->latticeFaces();
         tmp<surfaceScalarField> dipCorr;
         if (rest_().corrected())
         {

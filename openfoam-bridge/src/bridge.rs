@@ -203,11 +203,11 @@ pub mod ffi {
     // which cxx checks at C++ compile time (the generated glue takes a member pointer of
     // the exact signature), so a mismatch fails the build; and `sample` writes only within
     // the slices it is given and keeps none of them once it returns (splitVelocity's
-    // meshSampler), so calling it from safe Rust is sound.
+    // particleSampler), so calling it from safe Rust is sound.
     unsafe extern "C++" {
         include!("vpmMeshSampler.H");
 
-        /// The CFD's remaining velocity ũ, implemented by the solvers (splitVelocityParticles.C).
+        /// The CFD's remaining velocity ũ, implemented by the solvers (particleSampler.C).
         type MeshSampler;
 
         /// ũ (m/s) at the points (x, y) into `u`, `v`, and `inside` 1 where the point is in

@@ -18,7 +18,7 @@ auto splitSwitch = [&pimple](const word& key, const wordList& choices) -> word
 // Split velocity: how the pressure force enters the cell-centred Utilde (PIMPLE
 // splitPressureGradient). "reconstruct" (default): reconstructed from snGrad(p)|S_f|
 // together with the particles' face force, which keeps the two in discrete balance.
-// "gauss": the particles' face force fitted to the cells (splitVelocity::cellForce),
+// "gauss": the particles' face force fitted to the cells (faceFits::cellForce),
 // the pressure by fvc::grad(p) as in stock rhoPimpleFoam. Reconstruction sees zero
 // normal gradient at a zeroGradient wall and misses the wall-normal pressure gradient
 // of a curved wall (rho u_t^2/R at a leading edge); the BVI airfoil then diverges in

@@ -1,0 +1,79 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::particleEnthalpyDip
+
+Description
+    The particles' enthalpy dip h^ [J/kg] (rust_vpm::dip; docs/coupling.md, "The
+    core's thermodynamic dip"), for the vpmDip interpolation scheme: at the cell
+    centres and boundary faces, and its face values at the internal faces, those
+    whose flux difference is the derivative of h^ at the cell centres, where point
+    values of h^ would lag. Evaluated once per particle move (clear).
+
+    The face values' sums hold only on a uniform orthogonal lattice along the face
+    normal, to 1%: the face orthogonal, midway between the cell centres, and both
+    cells as wide along the normal as the centres are apart (latticeFaces); the face
+    values are zero on the other faces.
+
+SourceFiles
+    particleEnthalpyDip.C
+
+\*---------------------------------------------------------------------------*/
+
+#ifndef particleEnthalpyDip_H
+#define particleEnthalpyDip_H
+
+#include "fvCFD.H"
+#include "vpmLibrary.H"
+
+namespace Foam
+{
+
+class particleEnthalpyDip
+{
+    // Private data
+
+        const fvMesh& mesh_;
+
+        //- The particles
+        const vpm::Solver& solver_;
+
+        //- h^ at the cells and boundary faces, and at the internal faces, until
+        //  the particles next move
+        mutable autoPtr<volScalarField> cellDip_;
+        mutable autoPtr<scalarField> faceDip_;
+
+        //- The lattice faces (the mesh is static: once per run)
+        mutable autoPtr<boolList> lattice_;
+
+
+public:
+
+    // Constructors
+
+        particleEnthalpyDip(const fvMesh& mesh, const vpm::Solver& solver);
+
+
+    // Member Functions
+
+        //- Do the particles carry the core's enthalpy dip?
+        bool carried() const;
+
+        //- h^ at the cell centres (and the boundary faces) [J/kg]
+        const volScalarField& cells() const;
+
+        //- h^'s face values at the internal faces (zero off the lattice) [J/kg]
+        const scalarField& faces() const;
+
+        //- The internal faces where the face values' sums hold
+        const boolList& latticeFaces() const;
+
+        //- The particles moved: evaluate again at the next call
+        void clear();
+};
+
+
+} // End namespace Foam
+
+#endif
+
+// ************************************************************************* //
