@@ -3,6 +3,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "faceFits.H"
+#include "processorFvPatch.H"
 #include "extrapolatedCalculatedFvPatchField.H"
 
 // * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
@@ -31,6 +32,21 @@ void invertInPlane(Foam::symmTensorField& M, const Foam::fvMesh& mesh)
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
+bool Foam::faceFits::hasSegments(const fvPatch& fp) const
+{
+    return
+        isA<processorFvPatch>(fp)
+     || (!fp.coupled() && p_.boundaryField()[fp.index()].fixesValue());
+}
+
+
+Foam::tmp<Foam::vectorField> Foam::faceFits::segments(const fvPatch& fp) const
+{
+    // Processor faces: to the neighbour rank's cell centre, as an internal face's
+    return isA<processorFvPatch>(fp) ? fp.delta() : fp.Cf() - fp.Cn();
+}
+
+
 const Foam::symmTensorField& Foam::faceFits::cellForceInverse() const
 {
     // The fit's matrix sum_f |S_f| d d/|d|^2 depends on the (static) mesh only: built and
@@ -54,15 +70,15 @@ const Foam::symmTensorField& Foam::faceFits::cellForceInverse() const
     forAll(mesh_.boundary(), patchi)
     {
         const fvPatch& fp = mesh_.boundary()[patchi];
-        if (fp.coupled() || !p_.boundaryField()[patchi].fixesValue())
+        if (!hasSegments(fp))
         {
             continue;
         }
         const labelUList& fc = fp.faceCells();
+        const vectorField d(segments(fp));
         forAll(fc, i)
         {
-            const vector d = fp.Cf()[i] - C[fc[i]];
-            M[fc[i]] += fp.magSf()[i]*sqr(d)/magSqr(d);
+            M[fc[i]] += fp.magSf()[i]*sqr(d[i])/magSqr(d[i]);
         }
     }
     invertInPlane(M, mesh_);
@@ -110,16 +126,23 @@ Foam::tmp<Foam::volVectorField> Foam::faceFits::cellForce
     forAll(mesh_.boundary(), patchi)
     {
         const fvPatch& fp = mesh_.boundary()[patchi];
-        if (fp.coupled() || !p_.boundaryField()[patchi].fixesValue())
+        if (!hasSegments(fp))
         {
             continue;
         }
         const labelUList& fc = fp.faceCells();
         const scalarField& Fp = faceForce.boundaryField()[patchi];
+        const vectorField d(segments(fp));
+        // (a processor face's coefficient as an internal face's, faceSegments::toFaces)
+        const scalarField deltaCoeffs
+        (
+            fp.coupled()
+          ? mesh_.nonOrthDeltaCoeffs().boundaryField()[patchi]
+          : fp.deltaCoeffs()
+        );
         forAll(fc, i)
         {
-            const vector d = fp.Cf()[i] - C[fc[i]];
-            b[fc[i]] += Fp[i]/fp.deltaCoeffs()[i]/magSqr(d)*d;
+            b[fc[i]] += Fp[i]/deltaCoeffs[i]/magSqr(d[i])*d[i];
         }
     }
 

@@ -9,7 +9,8 @@ Description
 
     - cellForce: the vector whose components along the segments owner -> neighbour
       best fit a face force's line integrals (weights |S_f|/|d|^2; segments to the
-      face centre on fixed-pressure patches). The same as fvc::reconstruct on
+      face centre on fixed-pressure patches, to the neighbour rank's cell centre on
+      processor patches). The same as fvc::reconstruct on
       orthogonal cells off the boundary; walls, with no segment, do not count as a
       zero force; on sliver cells whose face normals are nearly parallel it stays
       bounded, where reconstruct does not.
@@ -57,6 +58,11 @@ class faceFits
         //- The inverse of cellForce's least-squares matrix (built at the first
         //  call)
         const symmTensorField& cellForceInverse() const;
+
+        //- Does cellForce fit the patch's faces (fixed-pressure and processor
+        //  patches, as faceSegments), and along which segments
+        bool hasSegments(const fvPatch& fp) const;
+        tmp<vectorField> segments(const fvPatch& fp) const;
 
 
 public:

@@ -4,6 +4,8 @@
 \*---------------------------------------------------------------------------*/
 
 #include "faceSegments.H"
+#include "processorFvPatch.H"
+#include "syncTools.H"
 
 // The library's slices and point lists, unqualified (vpmLibrary.H)
 namespace Foam { using namespace vpmLibrary; }
@@ -32,11 +34,26 @@ Foam::faceSegments::faceSegments(const volScalarField& p, vpm::Solver& solver)
     forAll(mesh_.boundary(), patchi)
     {
         const fvPatch& fp = mesh_.boundary()[patchi];
+        if (isA<processorFvPatch>(fp))
+        {
+            // An internal face of the whole mesh: owner -> the neighbour rank's cell
+            // centre (processorFvPatch::delta)
+            const labelUList& fc = fp.faceCells();
+            const vectorField d(fp.delta());
+            forAll(fc, i)
+            {
+                a.append(C[fc[i]]);
+                b.append(C[fc[i]] + d[i]);
+                segPatch.append(patchi);
+                segFace.append(i);
+            }
+            continue;
+        }
         if (fp.coupled())
         {
             FatalErrorInFunction
-                << "patch " << fp.name() << ": coupled patches (cyclic, processor)"
-                << " are not supported by the split-velocity method yet"
+                << "patch " << fp.name() << ": coupled patches other than processor"
+                << " ones (cyclic...) are not supported by the split-velocity method yet"
                 << exit(FatalError);
         }
         if (!p.boundaryField()[patchi].fixesValue())
@@ -97,6 +114,7 @@ void Foam::faceSegments::ends
         }
         else
         {
+            // (on a processor patch the values are the neighbour's cells')
             Ua = Ut[mesh_.boundary()[patchi].faceCells()[facei]];
             Ub = Ut.boundaryField()[patchi][facei];
         }
@@ -128,9 +146,52 @@ void Foam::faceSegments::toFaces
         }
         else
         {
+            // A processor face's coefficient as an internal face's
             const fvPatch& fp = mesh_.boundary()[patchi];
+            const scalar deltaCoeff = fp.coupled()
+              ? nonOrthDeltaCoeffs.boundaryField()[patchi][facei]
+              : fp.deltaCoeffs()[facei];
             faceValue.boundaryFieldRef()[patchi][facei] =
-                lineIntegral[s]*fp.deltaCoeffs()[facei]*fp.magSf()[facei];
+                lineIntegral[s]*deltaCoeff*fp.magSf()[facei];
+        }
+    }
+    syncProcessorFaces(faceValue);
+}
+
+
+void Foam::faceSegments::syncProcessorFaces(surfaceScalarField& faceValue) const
+{
+    if (!Pstream::parRun())
+    {
+        return;
+    }
+    // Each side integrated the segment one way, to its FMM's tolerance: both take
+    // half the difference, F_A = (F_A - F_B)/2 = -F_B, one face force seen from either
+    // side (x - y is -(y - x) to the bit)
+    const label nInternal = mesh_.nInternalFaces();
+    scalarField boundaryValues(mesh_.nFaces() - nInternal, Zero);
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (fp.coupled())
+        {
+            SubList<scalar>(boundaryValues, fp.size(), fp.start() - nInternal) =
+                faceValue.boundaryField()[patchi];
+        }
+    }
+    syncTools::syncBoundaryFaceList
+    (
+        mesh_,
+        boundaryValues,
+        [](scalar& x, const scalar& y) { x = 0.5*(x - y); }
+    );
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (fp.coupled())
+        {
+            faceValue.boundaryFieldRef()[patchi] =
+                scalarField(SubList<scalar>(boundaryValues, fp.size(), fp.start() - nInternal));
         }
     }
 }

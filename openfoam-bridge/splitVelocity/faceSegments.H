@@ -5,8 +5,9 @@ Class
 Description
     The segments along which the momentum source (Eq. 14) is integrated, one per
     face whose flux the pressure equation sets: owner -> neighbour of every internal
-    face, owner -> face centre on fixed-pressure patches (elsewhere the velocity
-    condition fixes the flux). Registered with the particle library as a segment set;
+    face (a processor face is one: owner -> the neighbour rank's cell), owner -> face
+    centre on fixed-pressure patches (elsewhere the velocity condition fixes the
+    flux). Registered with the particle library as a segment set;
     a segment's line integral I becomes the face value I deltaCoeff |S_f|, what
     snGrad(p)|S_f| is for p, with the coefficients the pressure Laplacian uses.
 
@@ -77,6 +78,10 @@ public:
             const std::vector<double>& lineIntegral,
             surfaceScalarField& faceValue
         ) const;
+
+        //- Parallel: one value per processor face, the two sides' evaluations
+        //  antisymmetrised
+        void syncProcessorFaces(surfaceScalarField& faceValue) const;
 };
 
 

@@ -4,6 +4,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "particleEnthalpyDip.H"
+#include "processorFvPatch.H"
 #include <vector>
 
 // The library's slices and point lists, unqualified (vpmLibrary.H)
@@ -28,6 +29,7 @@ void Foam::particleEnthalpyDip::clear()
 {
     cellDip_.clear();
     faceDip_.clear();
+    patchFaceDip_.clear();
 }
 
 
@@ -70,7 +72,8 @@ const Foam::volScalarField& Foam::particleEnthalpyDip::cells() const
             forAll(dip.boundaryField(), patchi)
             {
                 fvPatchScalarField& pf = dip.boundaryFieldRef()[patchi];
-                if (pf.empty())
+                // (a processor patch's values are the neighbour's cells', below)
+                if (pf.empty() || pf.coupled())
                 {
                     continue;
                 }
@@ -84,9 +87,87 @@ const Foam::volScalarField& Foam::particleEnthalpyDip::cells() const
                 );
                 pf == values;
             }
+            if (Pstream::parRun())
+            {
+                dip.correctBoundaryConditions();
+            }
         }
     }
     return cellDip_();
+}
+
+
+bool Foam::particleEnthalpyDip::onLattice
+(
+    const vector& Sf,
+    const point& Cf,
+    const point& Cown,
+    const point& Cnei,
+    const scalar Vown,
+    const scalar Vnei
+)
+{
+    static const scalar tol = 0.01;
+    const scalar magSf = mag(Sf);
+    const vector n = Sf/magSf;
+    const vector d = Cnei - Cown;
+    const scalar h = mag(d & n);
+    return
+        mag(d) - h < tol*h
+     && mag(((Cf - Cown) & n) - 0.5*h) < tol*h
+     && mag(Vown/magSf - h) < tol*h
+     && mag(Vnei/magSf - h) < tol*h;
+}
+
+
+void Foam::particleEnthalpyDip::buildLattice() const
+{
+    const vectorField& C = mesh_.C().primitiveField();
+    const scalarField& V = mesh_.V();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    lattice_.reset(new boolList(mesh_.nInternalFaces(), false));
+    boolList& lattice = lattice_.ref();
+    forAll(own, facei)
+    {
+        lattice[facei] = onLattice
+        (
+            mesh_.Sf()[facei], mesh_.Cf()[facei], C[own[facei]], C[nei[facei]],
+            V[own[facei]], V[nei[facei]]
+        );
+    }
+
+    // Processor faces are internal faces of the whole mesh: the neighbour's centre by
+    // the patch's delta, its volume from the other side
+    volScalarField cellV
+    (
+        IOobject("vpmDipCellVolume", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedScalar(dimVolume, Zero)
+    );
+    cellV.primitiveFieldRef() = V;
+    cellV.correctBoundaryConditions();
+    patchLattice_.reset(new List<boolList>(mesh_.boundary().size()));
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        if (!isA<processorFvPatch>(fp))
+        {
+            continue;
+        }
+        const labelUList& fc = fp.faceCells();
+        const vectorField d(fp.delta());
+        const scalarField& Vnei = cellV.boundaryField()[patchi];
+        boolList& on = patchLattice_.ref()[patchi];
+        on.setSize(fp.size());
+        forAll(on, i)
+        {
+            on[i] = onLattice
+            (
+                fp.Sf()[i], fp.Cf()[i], C[fc[i]], C[fc[i]] + d[i], V[fc[i]], Vnei[i]
+            );
+        }
+    }
 }
 
 
@@ -94,27 +175,101 @@ const Foam::boolList& Foam::particleEnthalpyDip::latticeFaces() const
 {
     if (!lattice_.valid())
     {
-        static const scalar tol = 0.01;
-        const vectorField& C = mesh_.C().primitiveField();
-        const scalarField& V = mesh_.V();
-        const labelUList& own = mesh_.owner();
-        const labelUList& nei = mesh_.neighbour();
-        lattice_.reset(new boolList(mesh_.nInternalFaces(), false));
-        boolList& lattice = lattice_.ref();
-        forAll(own, facei)
-        {
-            const scalar magSf = mesh_.magSf()[facei];
-            const vector n = mesh_.Sf()[facei]/magSf;
-            const vector d = C[nei[facei]] - C[own[facei]];
-            const scalar h = mag(d & n);
-            lattice[facei] =
-                mag(d) - h < tol*h
-             && mag(((mesh_.Cf()[facei] - C[own[facei]]) & n) - 0.5*h) < tol*h
-             && mag(V[own[facei]]/magSf - h) < tol*h
-             && mag(V[nei[facei]]/magSf - h) < tol*h;
-        }
+        buildLattice();
     }
     return lattice_();
+}
+
+
+const Foam::List<Foam::boolList>& Foam::particleEnthalpyDip::patchLatticeFaces() const
+{
+    if (!patchLattice_.valid())
+    {
+        buildLattice();
+    }
+    return patchLattice_();
+}
+
+
+void Foam::particleEnthalpyDip::evaluateFaces() const
+{
+    faceDip_.reset(new scalarField(mesh_.nInternalFaces(), Zero));
+    patchFaceDip_.reset(new List<scalarField>(mesh_.boundary().size()));
+    const boolList& lattice = latticeFaces();
+    const List<boolList>& patchLattice = patchLatticeFaces();
+    forAll(patchLattice, patchi)
+    {
+        patchFaceDip_.ref()[patchi].setSize(patchLattice[patchi].size(), Zero);
+    }
+    if (!carried())
+    {
+        return;
+    }
+
+    // The sums only where they hold: the lattice faces, internal then processor ones,
+    // each with the cells' spacing along its normal (the step of the sums)
+    std::vector<double> x, y, nx, ny, h;
+    DynamicList<scalar*> target;
+    const auto add = [&](const vector& Sf, const point& Cf, const vector& d, scalar* to)
+    {
+        const vector nf = Sf/mag(Sf);
+        x.push_back(Cf.x());
+        y.push_back(Cf.y());
+        nx.push_back(nf.x());
+        ny.push_back(nf.y());
+        h.push_back(mag(d & nf));
+        target.append(to);
+    };
+    const vectorField& C = mesh_.C().primitiveField();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    forAll(lattice, facei)
+    {
+        if (lattice[facei])
+        {
+            add
+            (
+                mesh_.Sf()[facei], mesh_.Cf()[facei], C[nei[facei]] - C[own[facei]],
+                &faceDip_.ref()[facei]
+            );
+        }
+    }
+    forAll(patchLattice, patchi)
+    {
+        if (patchLattice[patchi].empty())
+        {
+            continue;
+        }
+        const fvPatch& fp = mesh_.boundary()[patchi];
+        const vectorField d(fp.delta());
+        forAll(patchLattice[patchi], i)
+        {
+            if (patchLattice[patchi][i])
+            {
+                add(fp.Sf()[i], fp.Cf()[i], d[i], &patchFaceDip_.ref()[patchi][i]);
+            }
+        }
+    }
+    std::vector<double> values(x.size());
+    if (!x.empty())
+    {
+        vpmLibrary::call
+        (
+            mesh_.time(),
+            "enthalpy dip at the faces",
+            [&]
+            {
+                solver_.face_enthalpy_dip
+                (
+                    input(x), input(y), input(nx), input(ny), input(h), output(values)
+                );
+            }
+        );
+    }
+    forAll(target, i)
+    {
+        *target[i] = values[i];
+    }
 }
 
 
@@ -122,61 +277,19 @@ const Foam::scalarField& Foam::particleEnthalpyDip::faces() const
 {
     if (!faceDip_.valid())
     {
-        faceDip_.reset(new scalarField(mesh_.nInternalFaces(), Zero));
-        if (carried())
-        {
-            // The sums only where they hold: the lattice faces
-            const boolList& lattice = latticeFaces();
-            const vectorField& C = mesh_.C().primitiveField();
-            const labelUList& own = mesh_.owner();
-            const labelUList& nei = mesh_.neighbour();
-            labelList faces(lattice.size());
-            label n = 0;
-            forAll(lattice, facei)
-            {
-                if (lattice[facei])
-                {
-                    faces[n++] = facei;
-                }
-            }
-            faces.setSize(n);
-            std::vector<double> x(n), y(n), nx(n), ny(n), h(n), values(n);
-            forAll(faces, i)
-            {
-                const label facei = faces[i];
-                const vector nf = mesh_.Sf()[facei]/mesh_.magSf()[facei];
-                const point& cf = mesh_.Cf()[facei];
-                x[i] = cf.x();
-                y[i] = cf.y();
-                nx[i] = nf.x();
-                ny[i] = nf.y();
-                // The cells' spacing along the normal: the step of the face value's sums
-                h[i] = mag((C[nei[facei]] - C[own[facei]]) & nf);
-            }
-            if (n > 0)
-            {
-                vpmLibrary::call
-                (
-                    mesh_.time(),
-                    "enthalpy dip at the faces",
-                    [&]
-                    {
-                        solver_.face_enthalpy_dip
-                        (
-                            input(x), input(y), input(nx), input(ny), input(h),
-                            output(values)
-                        );
-                    }
-                );
-            }
-            scalarField& dip = faceDip_.ref();
-            forAll(faces, i)
-            {
-                dip[faces[i]] = values[i];
-            }
-        }
+        evaluateFaces();
     }
     return faceDip_();
+}
+
+
+const Foam::List<Foam::scalarField>& Foam::particleEnthalpyDip::patchFaces() const
+{
+    if (!patchFaceDip_.valid())
+    {
+        evaluateFaces();
+    }
+    return patchFaceDip_();
 }
 
 

@@ -42,8 +42,31 @@ class particleEnthalpyDip
         mutable autoPtr<volScalarField> cellDip_;
         mutable autoPtr<scalarField> faceDip_;
 
-        //- The lattice faces (the mesh is static: once per run)
+        //- The same on processor patches (faces of the whole mesh whose neighbour
+        //  cell is another rank's; empty on the other patches)
+        mutable autoPtr<List<scalarField>> patchFaceDip_;
+
+        //- The lattice faces, internal and on processor patches (the mesh is
+        //  static: once per run)
         mutable autoPtr<boolList> lattice_;
+        mutable autoPtr<List<boolList>> patchLattice_;
+
+
+    // Private Member Functions
+
+        //- Is a face with these cells in a uniform orthogonal lattice?
+        static bool onLattice
+        (
+            const vector& Sf,
+            const point& Cf,
+            const point& Cown,
+            const point& Cnei,
+            const scalar Vown,
+            const scalar Vnei
+        );
+
+        void buildLattice() const;
+        void evaluateFaces() const;
 
 
 public:
@@ -58,7 +81,8 @@ public:
         //- Do the particles carry the core's enthalpy dip?
         bool carried() const;
 
-        //- h^ at the cell centres (and the boundary faces) [J/kg]
+        //- h^ at the cell centres (and the boundary faces; on processor patches
+        //  the neighbour's cells, OpenFOAM's convention) [J/kg]
         const volScalarField& cells() const;
 
         //- h^'s face values at the internal faces (zero off the lattice) [J/kg]
@@ -66,6 +90,10 @@ public:
 
         //- The internal faces where the face values' sums hold
         const boolList& latticeFaces() const;
+
+        //- The same for the processor patches' faces, per patch
+        const List<scalarField>& patchFaces() const;
+        const List<boolList>& patchLatticeFaces() const;
 
         //- The particles moved: evaluate again at the next call
         void clear();

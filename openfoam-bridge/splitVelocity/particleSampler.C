@@ -7,6 +7,8 @@
 #include "cellPointWeight.H"
 #include "polyMeshTetDecomposition.H"
 #include "volPointInterpolation.H"
+#include "treeDataCell.H"
+#include "indexedOctree.H"
 #include "clockTime.H"
 #include <stdexcept>
 
@@ -68,9 +70,15 @@ Foam::particleSampler::particleSampler(const fvMesh& mesh)
     search_(mesh, polyMesh::FACE_PLANES),
     cellTets_(mesh.nCells()),
     z_(average(mesh.C().primitiveField()).z()),
+    bounds_(mesh.points(), false),
     Ut_(nullptr),
     seconds_(0)
 {
+    // What the sampling builds on first use, and in parallel by collective calls, is
+    // built here, on every rank: a rank whose cells hold no particle would never join
+    // them (the tetrahedra's base points are synchronised across processor faces)
+    mesh_.tetBasePtIs();
+    search_.cellTree();
     forAll(cellTets_, celli)
     {
         cellTets_[celli] = polyMeshTetDecomposition::cellTetIndices(mesh_, celli);
@@ -132,7 +140,7 @@ void Foam::particleSampler::sample
             // point and points outside the mesh
             const label from = celli >= 0 ? celli : seed;
             celli = from < 0 ? -1 : search_.findCell(pt, from, false);
-            if (celli < 0)
+            if (celli < 0 && bounds_.contains(pt))
             {
                 celli = search_.findCell(pt, -1, true);
             }
@@ -157,7 +165,49 @@ void Foam::particleSampler::sample
         v[k] = Uk.y();
         inside[k] = 1;
     }
+    if (Pstream::parRun())
+    {
+        combineRanks(u, v, inside);
+    }
     seconds_ += clock.elapsedTime();
+}
+
+
+void Foam::particleSampler::combineRanks
+(
+    rust::Slice<double> u,
+    rust::Slice<double> v,
+    rust::Slice<std::uint8_t> inside
+)
+{
+    const label n = label(u.size());
+    const label none = Pstream::nProcs();
+    labelList owner(n);
+    for (label k = 0; k < n; ++k)
+    {
+        owner[k] = inside[k] ? Pstream::myProcNo() : none;
+    }
+    Pstream::listCombineGather(owner, minEqOp<label>());
+    Pstream::listCombineScatter(owner);
+
+    // One rank's value and zeros elsewhere: the sum is that value to the bit
+    scalarList uv(2*n, Zero);
+    for (label k = 0; k < n; ++k)
+    {
+        if (owner[k] == Pstream::myProcNo())
+        {
+            uv[2*k] = u[k];
+            uv[2*k + 1] = v[k];
+        }
+    }
+    Pstream::listCombineGather(uv, plusEqOp<scalar>());
+    Pstream::listCombineScatter(uv);
+    for (label k = 0; k < n; ++k)
+    {
+        u[k] = uv[2*k];
+        v[k] = uv[2*k + 1];
+        inside[k] = owner[k] < none;
+    }
 }
 
 

@@ -24,6 +24,14 @@ Description
     (convected vortex) and the BVI lift error from 0.0235 to 0.0211 (docs/coupling.md,
     "Time levels").
 
+    In a parallel run every rank holds every particle and samples those in its own
+    cells; the lowest rank that holds a particle gives its u~ to all (a particle on a
+    processor face is in the cells of both sides), so that every rank moves the
+    particles alike and a particle that leaves one rank's cells is found on another's.
+    The reductions run on the library's worker thread, one at a time, while the
+    solver's thread waits in the library call (MPI_THREAD_SERIALIZED use; Debian's
+    Open MPI does not tell it from the THREAD_SINGLE that OpenFOAM asks for).
+
 SourceFiles
     particleSampler.C
 
@@ -61,8 +69,10 @@ class particleSampler
         std::vector<label> cell_;
         std::vector<label> tet_;
 
-        //- The mesh's mid-plane, where the 2D particles are sampled
+        //- The mesh's mid-plane, where the 2D particles are sampled, and this
+        //  rank's bounds (a point outside is in none of its cells)
         scalar z_;
+        boundBox bounds_;
 
         //- The velocity sampled (setVelocity) and its values at the mesh points
         const volVectorField* Ut_;
@@ -86,6 +96,15 @@ class particleSampler
 
         //- cellPointWeight::findTetrahedron with the cached decomposition
         label findTet(const point& pt, const label celli, barycentric& w) const;
+
+        //- Parallel: each particle's u~ from the lowest rank that holds it, on
+        //  every rank (inside: held by any)
+        static void combineRanks
+        (
+            rust::Slice<double> u,
+            rust::Slice<double> v,
+            rust::Slice<std::uint8_t> inside
+        );
 
 
 public:

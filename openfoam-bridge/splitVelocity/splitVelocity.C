@@ -58,7 +58,7 @@ bool Foam::splitVelocity::createLibrary(const fileName& config)
     (
         new rust::Box<vpm::Solver>
         (
-            call(config.c_str(), [&]{ return vpm::create(config, nu_, duration, rho_ != nullptr); })
+            call(config.c_str(), [&]{ return vpm::create(config, nu_, duration, rho_ != nullptr, size_t(Pstream::nProcs())); })
         )
     );
 
@@ -86,14 +86,6 @@ bool Foam::splitVelocity::createLibrary(const fileName& config)
 
 void Foam::splitVelocity::checkCase(const fileName& config) const
 {
-    if (Pstream::parRun())
-    {
-        FatalErrorInFunction
-            << "the split-velocity method runs serially for now"
-            << " (the particle velocity sampler is not parallel)"
-            << exit(FatalError);
-    }
-
     // The particles are 2D (Eqs. 4-6 in the x-y plane) and the samplers take the cell
     // centres' x and y: a mesh that is not one cell thick in z (3D, or 2D in x-z)
     // would be coupled wrongly without a word
@@ -116,6 +108,13 @@ void Foam::splitVelocity::describe()
     Info<< "splitVelocity: " << std::string(solver().describe()).c_str() << nl
         << "    U is the total velocity u = Utilde + Uhat;"
         << " the finite-volume equations solve for Utilde" << endl;
+    if (Pstream::parRun())
+    {
+        // Every rank holds every particle (docs/coupling.md, "Parallel runs")
+        Info<< "splitVelocity: " << Pstream::nProcs() << " ranks, each with the whole"
+            << " particle set; the library on " << solver().threads()
+            << " thread(s) per rank ([parallel] threads)" << endl;
+    }
 }
 
 

@@ -164,7 +164,7 @@ class splitVelocity
             //  object inactive) if it neither has particles nor seeds any
             bool createLibrary(const fileName& config);
 
-            //- Stop unless the run is serial and the mesh 2D in the x-y plane;
+            //- Stop unless the mesh is 2D in the x-y plane;
             //  the library's components and description to the log
             void checkCase(const fileName& config) const;
             void describe();

@@ -6,10 +6,56 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "syncTools.H"
 #include <vector>
 
 // The library's slices and point lists, unqualified (vpmLibrary.H)
 namespace Foam { using namespace vpmLibrary; }
+
+// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
+
+namespace
+{
+
+//- Both sides of each processor face take the mean of their two evaluations of u^
+//  there: each rank's FMM evaluates its own targets, each to the tolerance, and phi^
+//  must be one flux seen from either side (a + b is b + a to the bit)
+void syncProcessorFaces
+(
+    const Foam::fvMesh& mesh,
+    Foam::List<Foam::vectorField>& patchValues
+)
+{
+    using namespace Foam;
+    if (!Pstream::parRun())
+    {
+        return;
+    }
+    const label nInternal = mesh.nInternalFaces();
+    vectorField boundaryValues(mesh.nFaces() - nInternal, Zero);
+    forAll(mesh.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh.boundary()[patchi];
+        if (fp.coupled())
+        {
+            SubList<vector>(boundaryValues, fp.size(), fp.start() - nInternal) =
+                patchValues[patchi];
+        }
+    }
+    syncTools::syncBoundaryFaceList(mesh, boundaryValues, plusEqOp<vector>());
+    forAll(mesh.boundary(), patchi)
+    {
+        const fvPatch& fp = mesh.boundary()[patchi];
+        if (fp.coupled())
+        {
+            patchValues[patchi] =
+                0.5*vectorField(SubList<vector>(boundaryValues, fp.size(), fp.start() - nInternal));
+        }
+    }
+}
+
+} // End anonymous namespace
+
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
@@ -76,19 +122,31 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
         phiHat[facei] = u[k]*Sf[facei].x() + v[k]*Sf[facei].y();
         ++k;
     }
+    List<vectorField> faceUhat(mesh_.boundary().size());
     forAll(mesh_.boundary(), patchi)
     {
-        fvsPatchScalarField& phip = phiHat.boundaryFieldRef()[patchi];
-        fvPatchVectorField& Up = Uhat.boundaryFieldRef()[patchi];
-        const vectorField& Sp = Sf.boundaryField()[patchi];
-        vectorField values(Sp.size());
-        forAll(Sp, i)
+        vectorField& values = faceUhat[patchi];
+        values.setSize(Sf.boundaryField()[patchi].size());
+        forAll(values, i)
         {
             values[i] = vector(u[k], v[k], 0);
             ++k;
         }
-        phip = values & Sp;
-        Up == values;
+    }
+    syncProcessorFaces(mesh_, faceUhat);
+    forAll(mesh_.boundary(), patchi)
+    {
+        phiHat.boundaryFieldRef()[patchi] = faceUhat[patchi] & Sf.boundaryField()[patchi];
+        // A processor patch's values are the neighbour's cells' (OpenFOAM's
+        // convention), set by correctBoundaryConditions below
+        if (!mesh_.boundary()[patchi].coupled())
+        {
+            Uhat.boundaryFieldRef()[patchi] == faceUhat[patchi];
+        }
+    }
+    if (Pstream::parRun())
+    {
+        Uhat.correctBoundaryConditions();
     }
 
     if (!withSource)

@@ -15,6 +15,16 @@ namespace Foam { using namespace vpmLibrary; }
 
 void Foam::splitVelocity::createSeeding()
 {
+    if (Pstream::parRun())
+    {
+        // The line's cells would have to be gathered from every rank and seeded alike
+        // on all (issue 19, not built yet): refused rather than seeded per rank
+        FatalErrorInFunction
+            << "[seeding] in " << configFile(mesh_.time()) << " with -parallel: seeding"
+            << " runs serially only for now. Run this case serially, or remove"
+            << " [seeding] to run it in parallel"
+            << exit(FatalError);
+    }
     // Cell sizes sqrt(V/depth) of the one-cell-thick 2D mesh: the library's test of
     // whether the line lies in the mesh
     const scalar depth = mesh_.bounds().span().z();

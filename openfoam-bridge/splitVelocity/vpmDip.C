@@ -166,12 +166,9 @@ public:
         );
         surfaceScalarField& corr = tcorr.ref();
         const scalarField& hFace = hHat->faces();
-        const scalarField fFace
+        const surfaceScalarField fFace
         (
-            surfaceInterpolationScheme<scalar>::interpolate
-            (
-                f(), mesh().weights()
-            )().primitiveField()
+            surfaceInterpolationScheme<scalar>::interpolate(f(), mesh().weights())
         );
         // Off the uniform lattice the dip's face value is the named scheme's
         const boolList& uniform = hHat->latticeFaces();
@@ -208,12 +205,30 @@ public:
                 c[facei] = dipCorr.valid() ? dipCorr()[facei] : 0;
             }
         }
-        // Boundary faces: the rest's value plus the dip there, i.e. the field's own
+        // Boundary faces: the rest's value plus the dip there, i.e. the field's own.
+        // Processor faces are internal faces of the whole mesh: as those above
+        const List<boolList>& patchUniform = hHat->patchLatticeFaces();
+        const List<scalarField>& patchHFace = hHat->patchFaces();
         forAll(corr.boundaryField(), patchi)
         {
-            if (!corr.boundaryField()[patchi].coupled())
+            fvsPatchScalarField& cp = corr.boundaryFieldRef()[patchi];
+            if (!cp.coupled())
             {
-                corr.boundaryFieldRef()[patchi] = Zero;
+                cp = Zero;
+                continue;
+            }
+            const boolList& on = patchUniform[patchi];
+            const scalarField fp(fFace.boundaryField()[patchi]);
+            forAll(cp, i)
+            {
+                if (i < on.size() && on[i])
+                {
+                    cp[i] += fp[i]*patchHFace[patchi][i];
+                }
+                else
+                {
+                    cp[i] = dipCorr.valid() ? dipCorr().boundaryField()[patchi][i] : 0;
+                }
             }
         }
         if (rest_().corrected())

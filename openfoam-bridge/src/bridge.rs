@@ -56,8 +56,12 @@ pub mod ffi {
         /// A solver from a coupling file (`constant/vpmProperties.toml`), the CFD's laminar
         /// viscosity `nu` (m²/s) and the run's duration (s, widens the seeding radius for
         /// viscous spreading); a compressible solver's particles carry the core's
-        /// enthalpy dip too.
-        fn create(path: &CxxString, nu: f64, duration: f64, compressible: bool) -> Result<Box<Solver>>;
+        /// enthalpy dip too. `ranks`: the MPI ranks of the run, which share the machine's
+        /// cores unless `[parallel] threads` says otherwise (the first solver of a process
+        /// sizes the library's thread pool).
+        fn create(path: &CxxString, nu: f64, duration: f64, compressible: bool, ranks: usize) -> Result<Box<Solver>>;
+        /// The library's worker threads on this rank.
+        fn threads(self: &Solver) -> usize;
         /// `[sources] laplacian`: whether ν∇²û is evaluated.
         fn wants_laplacian(self: &Solver) -> bool;
         /// `[sources] energy`: the compressible energy source.

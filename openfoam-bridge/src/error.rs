@@ -38,7 +38,19 @@ pub struct Error {
 /// unwinds into C++.
 pub fn guard<T: Send>(call: &'static str, body: impl FnOnce() -> Result<T, Failure> + Send) -> Result<T, Error> {
     let _fp = FpTrapsMasked::new();
-    match crate::pool::install(|| catch_unwind(AssertUnwindSafe(body))) {
+    named(call, crate::pool::install(|| catch_unwind(AssertUnwindSafe(body))))
+}
+
+/// [`guard`] on the calling thread: for what must run before the pool starts (the
+/// configuration that sizes it, [`crate::solver::create`]).
+pub fn guard_here<T>(call: &'static str, body: impl FnOnce() -> Result<T, Failure>) -> Result<T, Error> {
+    let _fp = FpTrapsMasked::new();
+    named(call, catch_unwind(AssertUnwindSafe(body)))
+}
+
+/// The outcome of a guarded body, its failure or panic named by `call`.
+fn named<T>(call: &'static str, outcome: std::thread::Result<Result<T, Failure>>) -> Result<T, Error> {
+    match outcome {
         Ok(result) => result.map_err(|failure| Error { call, failure }),
         Err(payload) => Err(Error { call, failure: Failure::Panic(panic_message(payload.as_ref())) }),
     }

@@ -552,7 +552,7 @@ proptest! {
         let dir = tempfile::tempdir().unwrap();
         let path = put(dir.path(), &at, &bytes);
         let_cxx_string!(p = &path);
-        let made = crate::solver::create(&p, nu, duration, compressible);
+        let made = crate::solver::create(&p, nu, duration, compressible, 1);
         no_panic("create", &made)?;
         if let Ok(s) = made {
             plain_calls(&s);

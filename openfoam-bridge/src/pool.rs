@@ -15,20 +15,35 @@ use std::sync::OnceLock;
 
 static POOL: OnceLock<ThreadPool> = OnceLock::new();
 
-/// The pool, started on first use with a worker per core. rayon's workers inherit the FP
+/// The pool, started on first use with a worker per core unless [`start`] sized it before.
+fn pool() -> &'static ThreadPool {
+    POOL.get_or_init(|| build(0))
+}
+
+/// A pool of `threads` workers (0: one per core). rayon's workers inherit the FP
 /// environment of the thread that starts them, which might trap; each masks traps for good
 /// when it starts ([`crate::fpenv`]).
-fn pool() -> &'static ThreadPool {
-    POOL.get_or_init(|| {
-        rayon::ThreadPoolBuilder::new()
-            .thread_name(|i| format!("vpm-{i}"))
-            .start_handler(|_| std::mem::forget(FpTrapsMasked::new()))
-            .build()
-            .unwrap_or_else(|_| {
-                // A pool of one thread if the system refuses more (still off the caller).
-                rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("one worker thread")
-            })
-    })
+fn build(threads: usize) -> ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .thread_name(|i| format!("vpm-{i}"))
+        .start_handler(|_| std::mem::forget(FpTrapsMasked::new()))
+        .build()
+        .unwrap_or_else(|_| {
+            // A pool of one thread if the system refuses more (still off the caller).
+            rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("one worker thread")
+        })
+}
+
+/// Start the pool with `threads` workers, if no call has started it yet (the first
+/// solver of a process sizes it: `[parallel] threads`); returns its size.
+pub fn start(threads: usize) -> usize {
+    POOL.get_or_init(|| build(threads.max(1))).current_num_threads()
+}
+
+/// The pool's workers.
+pub fn threads() -> usize {
+    pool().current_num_threads()
 }
 
 /// Run `body` on the pool and wait for it.

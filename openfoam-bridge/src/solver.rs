@@ -1,7 +1,7 @@
 //! The solver's life: created from the case's `vpmProperties.toml` (freed when C++ drops its
 //! `rust::Box`), and the switches of its components that the C++ side reads once.
 
-use crate::error::{guard, usage, Error, Failure};
+use crate::error::{guard, guard_here, usage, Error, Failure};
 use cxx::CxxString;
 use rust_vpm::coupling::seeding::seeder::Seeder;
 use rust_vpm::coupling::sources::points::PointSet;
@@ -45,8 +45,12 @@ impl Counts {
 }
 
 /// `bridge::create`.
-pub fn create(path: &CxxString, nu: f64, duration: f64, compressible: bool) -> Result<Box<Solver>, Error> {
-    guard("create", || Ok(Box::new(Solver::new(&path_of(path)?, nu, duration, compressible)?)))
+pub fn create(path: &CxxString, nu: f64, duration: f64, compressible: bool, ranks: usize) -> Result<Box<Solver>, Error> {
+    // The pool's size is fixed when it starts: the file is read first, on this thread
+    let config = guard_here("create", || Ok(CouplingConfig::from_file(&path_of(path)?)?))?;
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    crate::pool::start(config.parallel.threads_for(ranks, cores));
+    guard("create", || Ok(Box::new(Solver::from_config(config, nu, duration, compressible)?)))
 }
 
 /// A path from C++ (a `Foam::fileName`).
@@ -58,7 +62,11 @@ impl Solver {
     /// A solver from a coupling file, the CFD's laminar viscosity `nu` (m²/s) and the run's
     /// duration (s).
     pub fn new(path: &Path, nu: f64, duration: f64, compressible: bool) -> Result<Self, Failure> {
-        let config = CouplingConfig::from_file(path)?;
+        Self::from_config(CouplingConfig::from_file(path)?, nu, duration, compressible)
+    }
+
+    /// A solver from a coupling file's contents.
+    pub fn from_config(config: CouplingConfig, nu: f64, duration: f64, compressible: bool) -> Result<Self, Failure> {
         let laplacian = config.wants_laplacian(nu);
         Ok(Solver {
             coupler: Coupler::new(config, nu, duration, compressible)?,
@@ -69,6 +77,11 @@ impl Solver {
             laplacian,
             counts: Counts::default(),
         })
+    }
+
+    /// The library's worker threads on this rank (`[parallel] threads`).
+    pub fn threads(&self) -> usize {
+        crate::pool::threads()
     }
 
     pub fn wants_laplacian(&self) -> bool {

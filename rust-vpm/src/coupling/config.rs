@@ -5,6 +5,7 @@
 use crate::config::{parse_checked, Check};
 use crate::coupling::seeding::SeedingConfig;
 use crate::coupling::sources::{SourcesConfig, Switch};
+use crate::coupling::parallel::ParallelConfig;
 use crate::coupling::substeps::SubstepsConfig;
 use crate::error::{Result, VpmError};
 use crate::lagrangian::integrate::FreeStreamConfig;
@@ -55,6 +56,9 @@ pub struct CouplingConfig {
     /// `[substeps]`: particle steps within one CFD step (the core's rotation per step).
     #[serde(default)]
     pub substeps: SubstepsConfig,
+    /// `[parallel]`: the library's worker threads on each MPI rank.
+    #[serde(default)]
+    pub parallel: ParallelConfig,
 }
 
 /// `[initial]` of a coupled solver.
@@ -157,6 +161,7 @@ impl CouplingConfig {
         }
         self.remesh.check()?;
         self.substeps.check()?;
+        self.parallel.check()?;
         if let Some(sd) = &self.seeding {
             sd.check()?;
         }

@@ -1,0 +1,269 @@
+"""Parallel runs with particles (issue 19): decomposePar (simple, 2 ranks), `mpirun -np 2
+vpm...Foam -parallel`, reconstructPar, against the serial run of the same case.
+
+The decomposition splits the mesh at y = 0, through the vortex's centre: the core
+straddles the processor faces for the whole run, and its particles, turning with it,
+cross them every step (a particle that leaves one rank's cells must be found on the
+other's, not removed). Every rank holds the whole particle set; the checks:
+
+- the particle files the two ranks write are identical to the byte, and their particles
+  are the serial run's to round-off: paired by position within 1e-5 m, strengths within
+  1e-4 of the largest, total circulation within 1e-6, and any particle without a pair
+  negligible (remeshing drops nodes below a relative strength, which round-off can
+  cross);
+- the fields are as near the serial run's as OpenFOAM's own parallel runs are: the stock
+  solver on the same case and decomposition is measured beside it, and the coupled
+  difference must stay within 10x stock's (the particles integrate the round-off of the
+  parallel linear solvers; the test prints both);
+- vpmPisoFoam (convected vortex) and vpmRhoPimpleFoam (compressible vortex) alike;
+- a parallel restart reproduces the uninterrupted parallel run (1e-12), and a time
+  reconstructed by reconstructPar restarts serially;
+- an Allrun with `--np 2` whose particles all lie in one rank's cells gives the serial
+  figures;
+- seeding, not parallel yet, stops a parallel run with a message naming [seeding].
+"""
+
+import csv
+import os
+import re
+import shutil
+import sys
+import unittest
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import ofcase  # noqa: E402
+
+REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, REPO)
+from post import foam  # noqa: E402
+
+CONVECTED = os.path.join(REPO, "cases", "convected-vortex")
+COMPRESSIBLE = os.path.join(REPO, "cases", "compressible-vortex")
+TIMEOUT = 600
+
+# y split at the vortex's centre (the meshes are symmetric about y = 0)
+DECOMPOSE_PAR_DICT = """FoamFile
+{
+    version     2.0;
+    format      ascii;
+    class       dictionary;
+    object      decomposeParDict;
+}
+
+numberOfSubdomains 2;
+
+method          simple;
+
+simpleCoeffs
+{
+    n           (1 2 1);
+}
+"""
+
+
+def particles(path):
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    return rows[0], np.array([[float(x) for x in r] for r in rows[1:]])
+
+
+def last_time(run):
+    return ofcase.time_dirs(run, include_zero=False)[-1]
+
+
+def decomposed_copy(run, dst, keep=("0",)):
+    """A copy of a serial run folder without its results (times other than keep), with
+    the decomposition written and decomposePar run."""
+    shutil.copytree(run, dst)
+    for t in ofcase.time_dirs(dst, include_zero=True):
+        if t not in keep:
+            shutil.rmtree(os.path.join(dst, t))
+    for name in os.listdir(dst):
+        if name.startswith("vpmParticles"):
+            p = os.path.join(dst, name)
+            shutil.rmtree(p) if os.path.isdir(p) else os.remove(p)
+    ofcase.write_file(dst, "system/decomposeParDict", DECOMPOSE_PAR_DICT)
+    ofcase.run(dst, "decomposePar", timeout=TIMEOUT)
+    return dst
+
+
+def run_parallel(case, app, check=True):
+    # (a rank left waiting on another fails the test at the timeout, not CI's)
+    log = ofcase.run(case, "mpirun", "-np", "2", "--oversubscribe", app, "-parallel",
+                     timeout=300, check=check)
+    with open(log, errors="replace") as f:
+        return f.read()
+
+
+def max_difference(a, b, time, field):
+    x = np.asarray(foam.read_internal(os.path.join(a, time, field)), dtype=float)
+    y = np.asarray(foam.read_internal(os.path.join(b, time, field)), dtype=float)
+    return float(np.abs(x - y).max()), float(np.abs(y).max())
+
+
+class ParallelAgainstSerial(unittest.TestCase):
+    def check_scene(self, scene, allrun_args, coupled, stock, fields):
+        with ofcase.workdir(f"parallel-{os.path.basename(scene)}") as tmp:
+            case = ofcase.copy_case(scene, os.path.join(tmp, "case"))
+            ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--only", "vpm-h0.1",
+                       *allrun_args, "--no-analyse", log="Allrun", timeout=TIMEOUT)
+            serial = {v: os.path.join(case, "runs", v) for v in ("stock-h0.1", "vpm-h0.1")}
+            end = last_time(serial["vpm-h0.1"])
+            par = {}
+            for variant, app in (("stock-h0.1", stock), ("vpm-h0.1", coupled)):
+                par[variant] = decomposed_copy(serial[variant], os.path.join(tmp, variant + "-par"))
+                log = run_parallel(par[variant], app)
+                self.assertIn("\nEnd\n", log, f"{app} -parallel did not reach End")
+                self.assertRegex(log, r"nProcs\s*:\s*2\b")
+                ofcase.run(par[variant], "reconstructPar", timeout=TIMEOUT)
+            self.assertIn("2 ranks, each with the whole particle set", log)
+            removed = re.findall(r"removed (\d+)", log)
+            self.assertTrue(removed and all(r == "0" for r in removed), "particles removed")
+
+            # The ranks' particles: one set, the serial run's to round-off
+            vpm_par = par["vpm-h0.1"]
+            files = [os.path.join(vpm_par, f"processor{i}", end, "uniform", "vpmParticles.csv")
+                     for i in (0, 1)]
+            with open(files[0], "rb") as f0, open(files[1], "rb") as f1:
+                self.assertEqual(f0.read(), f1.read(), "the ranks' particles differ")
+            cols, p = particles(os.path.join(vpm_par, end, "uniform", "vpmParticles.csv"))
+            _, s = particles(os.path.join(serial["vpm-h0.1"], end, "uniform", "vpmParticles.csv"))
+            x, y, g = cols.index("x"), cols.index("y"), cols.index("gamma")
+            # Paired by position: remeshing drops nodes below a relative strength, and
+            # round-off can take a node across it, so an unpaired particle must be
+            # negligible
+            dist = np.hypot(p[:, None, x] - s[None, :, x], p[:, None, y] - s[None, :, y])
+            near = dist.argmin(axis=1)
+            paired = dist[np.arange(len(p)), near] <= 1e-5
+            gmax = np.abs(s[:, g]).max()
+            lone_p = np.abs(p[~paired, g]).max(initial=0) / gmax
+            lone_s = np.abs(np.delete(s[:, g], near[paired])).max(initial=0) / gmax
+            dp = np.abs(p[paired] - s[near[paired]]).max(axis=0)
+            print(f"\n  {os.path.basename(scene)}, t = {end}: {len(p)} particles parallel, "
+                  f"{len(s)} serial, {paired.sum()} paired (max |d{cols[x]}| {dp[x]:.2e}, "
+                  f"|d{cols[y]}| {dp[y]:.2e}, |dgamma|/max {dp[g] / gmax:.2e}); unpaired at most "
+                  f"{max(lone_p, lone_s):.1e} of the largest |gamma|")
+            self.assertGreaterEqual(paired.sum(), 0.99 * len(s))
+            self.assertLessEqual(max(lone_p, lone_s), 1e-6)
+            self.assertLessEqual(dp[g], 1e-4 * gmax)
+            self.assertLessEqual(abs(p[:, g].sum() - s[:, g].sum()), 1e-6 * np.abs(s[:, g]).sum())
+
+            # The fields: as near serial as stock's own parallel run
+            for field in fields:
+                d_stock, ref = max_difference(par["stock-h0.1"], serial["stock-h0.1"], end, field)
+                d_vpm, ref_vpm = max_difference(vpm_par, serial["vpm-h0.1"], end, field)
+                print(f"  {field}: max |parallel - serial| coupled {d_vpm:.2e} "
+                      f"(of max {ref_vpm:.3g}), stock {d_stock:.2e} (of max {ref:.3g})")
+                self.assertLessEqual(d_vpm, max(10 * d_stock, 1e-12 * ref_vpm), field)
+
+    def test_piso_convected_vortex(self):
+        self.check_scene(CONVECTED, ["--end-time", "0.5"], "vpmPisoFoam", "pisoFoam",
+                         ["U", "p"])
+
+    def test_rho_pimple_compressible_vortex(self):
+        self.check_scene(COMPRESSIBLE, ["--distance", "0.5"], "vpmRhoPimpleFoam",
+                         "rhoPimpleFoam", ["U", "p", "T", "rho"])
+
+
+class AllrunRanks(unittest.TestCase):
+    def test_allrun_np_2_with_every_particle_on_one_rank(self):
+        """`./Allrun --np 2` (decomposePar simple along x: the vortex and all its particles
+        in rank 0's half, rank 1 has none) runs through and gives the serial figures. A
+        rank whose cells hold no particle must still join every collective call of the
+        sampling (it once waited forever in the tetrahedra's base points)."""
+        with ofcase.workdir("parallel-allrun") as tmp:
+            figures = {}
+            for np_ in ("1", "2"):
+                case = ofcase.copy_case(CONVECTED, os.path.join(tmp, f"np{np_}"))
+                ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.2",
+                           "--np", np_, log="Allrun", timeout=300)
+                with open(os.path.join(case, "results.csv")) as f:
+                    rows = [r for r in csv.DictReader(f) if float(r["t"]) > 0]
+                figures[np_] = {k: float(rows[-1][k]) for k in ("l2_error", "peak_ratio", "centre_error")}
+                with open(os.path.join(case, "runs", "vpm-h0.1", "log.vpmPisoFoam")) as f:
+                    log = f.read()
+                if np_ == "2":
+                    self.assertIn("2 ranks, each with the whole particle set", log)
+                    self.assertFalse(os.path.exists(os.path.join(case, "runs", "vpm-h0.1", "processor0")))
+            print(f"\n  t = 0.2, serial {figures['1']}, 2 ranks {figures['2']}")
+            for k in figures["1"]:
+                self.assertAlmostEqual(figures["2"][k], figures["1"][k], delta=1e-5, msg=k)
+
+
+class ParallelRestart(unittest.TestCase):
+    def test_parallel_restart_and_serial_continuation(self):
+        """Parallel 0 -> 0.4 writing at 0.2 (17 digits); a parallel restart from 0.2 gives
+        the straight run's 0.4 within 1e-12; 0.2 reconstructed (reconstructPar copies the
+        particles in uniform/) continues serially as near the parallel run as a parallel
+        run is to a serial one (U within 1e-4, p within 2e-3 of its largest value: stock
+        pisoFoam's own parallel p differs by ~7e-4 on this case)."""
+        with ofcase.workdir("parallel-restart") as tmp:
+            case = ofcase.copy_case(CONVECTED, os.path.join(tmp, "case"))
+            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.0333333333333333",
+                       "--no-analyse", log="Allrun", timeout=TIMEOUT)
+            run = os.path.join(case, "runs", "vpm-h0.1")
+            for key, value in (("writePrecision", "17"), ("writeInterval", "6"),
+                               ("endTime", "0.4")):
+                ofcase.set_entry(run, "system/controlDict", key, value)
+            straight = decomposed_copy(run, os.path.join(tmp, "straight"))
+            run_parallel(straight, "vpmPisoFoam")
+            times = ofcase.time_dirs(os.path.join(straight, "processor0"), include_zero=False)
+            self.assertEqual(len(times), 2, times)
+            mid, end = times
+
+            restarted = os.path.join(tmp, "restarted")
+            shutil.copytree(straight, restarted)
+            for i in (0, 1):
+                shutil.rmtree(os.path.join(restarted, f"processor{i}", end))
+            ofcase.set_entry(restarted, "system/controlDict", "startFrom", "latestTime")
+            log = run_parallel(restarted, "vpmPisoFoam")
+            self.assertIn("particles read from", log)
+            for i in (0, 1):
+                for field in ("U", "Utilde", "p"):
+                    d, ref = max_difference(os.path.join(restarted, f"processor{i}"),
+                                            os.path.join(straight, f"processor{i}"), end, field)
+                    self.assertLessEqual(d, 1e-12 * ref, f"processor{i} {field}")
+                with open(os.path.join(restarted, f"processor{i}", end, "uniform",
+                                       "vpmParticles.csv")) as a, \
+                        open(os.path.join(straight, f"processor{i}", end, "uniform",
+                                          "vpmParticles.csv")) as b:
+                    pa, pb = np.loadtxt(a, delimiter=",", skiprows=1), np.loadtxt(b, delimiter=",", skiprows=1)
+                self.assertEqual(pa.shape, pb.shape)
+                self.assertLessEqual(np.abs(pa - pb).max(), 1e-12)
+
+            ofcase.run(straight, "reconstructPar", timeout=TIMEOUT)
+            serial = os.path.join(tmp, "serial")
+            shutil.copytree(straight, serial, ignore=shutil.ignore_patterns("processor*"))
+            shutil.rmtree(os.path.join(serial, end))
+            self.assertTrue(os.path.isfile(os.path.join(serial, mid, "uniform", "vpmParticles.csv")))
+            ofcase.set_entry(serial, "system/controlDict", "startFrom", "latestTime")
+            ofcase.run(serial, "vpmPisoFoam", timeout=TIMEOUT)
+            for field, tol in (("U", 1e-4), ("p", 2e-3)):
+                d, ref = max_difference(serial, straight, end, field)
+                print(f"\n  serial continuation of the reconstructed t = {mid}: {field} "
+                      f"max |d| {d:.2e} of {ref:.3g}")
+                self.assertLessEqual(d, tol * ref, field)
+
+
+class ParallelBadInput(unittest.TestCase):
+    def test_seeding_stops_a_parallel_run(self):
+        with ofcase.workdir("parallel-seeding") as tmp:
+            case = ofcase.copy_case(CONVECTED, os.path.join(tmp, "case"))
+            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.0333333333333333",
+                       "--no-analyse", log="Allrun", timeout=TIMEOUT)
+            run = os.path.join(case, "runs", "vpm-h0.1")
+            with open(os.path.join(run, "constant", "vpmProperties.toml"), "a") as f:
+                f.write("\n[seeding]\nline = [[1.0, -0.5], [1.0, 0.5]]\nrelative_threshold = 0.05\n"
+                        "u_ref = 1.0\n")
+            par = decomposed_copy(run, os.path.join(tmp, "par"))
+            log = run_parallel(par, "vpmPisoFoam", check=False)
+            self.assertNotEqual(ofcase.last_returncode, 0)
+            self.assertIn("[seeding]", log)
+            self.assertIn("-parallel", log)
+            self.assertEqual(ofcase.time_dirs(os.path.join(par, "processor0"), include_zero=False), [])
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
