@@ -20,7 +20,7 @@ other's, not removed). Every rank holds the whole particle set; the checks:
   reconstructed by reconstructPar restarts serially;
 - an Allrun with `--np 2` whose particles all lie in one rank's cells gives the serial
   figures;
-- seeding, not parallel yet, stops a parallel run with a message naming [seeding].
+- a seeding line whose cells lie on both ranks seeds what the serial run seeds.
 """
 
 import csv
@@ -103,7 +103,30 @@ def max_difference(a, b, time, field):
     return float(np.abs(x - y).max()), float(np.abs(y).max())
 
 
-class ParallelAgainstSerial(unittest.TestCase):
+class ParticleChecks:
+    def assertParticlesMatch(self, what, end, cols, p, s):
+        """Particles p (parallel) against s (serial), paired by position: remeshing drops
+        nodes below a relative strength, and round-off can take a node across it, so an
+        unpaired particle must be negligible."""
+        x, y, g = cols.index("x"), cols.index("y"), cols.index("gamma")
+        dist = np.hypot(p[:, None, x] - s[None, :, x], p[:, None, y] - s[None, :, y])
+        near = dist.argmin(axis=1)
+        paired = dist[np.arange(len(p)), near] <= 1e-5
+        gmax = np.abs(s[:, g]).max()
+        lone_p = np.abs(p[~paired, g]).max(initial=0) / gmax
+        lone_s = np.abs(np.delete(s[:, g], near[paired])).max(initial=0) / gmax
+        dp = np.abs(p[paired] - s[near[paired]]).max(axis=0)
+        print(f"\n  {what}, t = {end}: {len(p)} particles parallel, {len(s)} serial, "
+              f"{paired.sum()} paired (max |dx| {dp[x]:.2e}, |dy| {dp[y]:.2e}, |dgamma|/max "
+              f"{dp[g] / gmax:.2e}); unpaired at most {max(lone_p, lone_s):.1e} of the largest "
+              f"|gamma|; total circulation {p[:, g].sum():.8f} against {s[:, g].sum():.8f}")
+        self.assertGreaterEqual(paired.sum(), 0.99 * len(s))
+        self.assertLessEqual(max(lone_p, lone_s), 1e-6)
+        self.assertLessEqual(dp[g], 1e-4 * gmax)
+        self.assertLessEqual(abs(p[:, g].sum() - s[:, g].sum()), 1e-4 * np.abs(s[:, g]).sum())
+
+
+class ParallelAgainstSerial(ParticleChecks, unittest.TestCase):
     def check_scene(self, scene, allrun_args, coupled, stock, fields):
         with ofcase.workdir(f"parallel-{os.path.basename(scene)}") as tmp:
             case = ofcase.copy_case(scene, os.path.join(tmp, "case"))
@@ -130,25 +153,7 @@ class ParallelAgainstSerial(unittest.TestCase):
                 self.assertEqual(f0.read(), f1.read(), "the ranks' particles differ")
             cols, p = particles(os.path.join(vpm_par, end, "uniform", "vpmParticles.csv"))
             _, s = particles(os.path.join(serial["vpm-h0.1"], end, "uniform", "vpmParticles.csv"))
-            x, y, g = cols.index("x"), cols.index("y"), cols.index("gamma")
-            # Paired by position: remeshing drops nodes below a relative strength, and
-            # round-off can take a node across it, so an unpaired particle must be
-            # negligible
-            dist = np.hypot(p[:, None, x] - s[None, :, x], p[:, None, y] - s[None, :, y])
-            near = dist.argmin(axis=1)
-            paired = dist[np.arange(len(p)), near] <= 1e-5
-            gmax = np.abs(s[:, g]).max()
-            lone_p = np.abs(p[~paired, g]).max(initial=0) / gmax
-            lone_s = np.abs(np.delete(s[:, g], near[paired])).max(initial=0) / gmax
-            dp = np.abs(p[paired] - s[near[paired]]).max(axis=0)
-            print(f"\n  {os.path.basename(scene)}, t = {end}: {len(p)} particles parallel, "
-                  f"{len(s)} serial, {paired.sum()} paired (max |d{cols[x]}| {dp[x]:.2e}, "
-                  f"|d{cols[y]}| {dp[y]:.2e}, |dgamma|/max {dp[g] / gmax:.2e}); unpaired at most "
-                  f"{max(lone_p, lone_s):.1e} of the largest |gamma|")
-            self.assertGreaterEqual(paired.sum(), 0.99 * len(s))
-            self.assertLessEqual(max(lone_p, lone_s), 1e-6)
-            self.assertLessEqual(dp[g], 1e-4 * gmax)
-            self.assertLessEqual(abs(p[:, g].sum() - s[:, g].sum()), 1e-6 * np.abs(s[:, g]).sum())
+            self.assertParticlesMatch(os.path.basename(scene), end, cols, p, s)
 
             # The fields: as near serial as stock's own parallel run
             for field in fields:
@@ -247,23 +252,55 @@ class ParallelRestart(unittest.TestCase):
                 self.assertLessEqual(d, tol * ref, field)
 
 
-class ParallelBadInput(unittest.TestCase):
-    def test_seeding_stops_a_parallel_run(self):
+SEEDING = """[particles]
+spacing = 0.0333333333333333   # h = u_ref dt (Eq. 26), dt = 1/30
+overlap = 1.0
+[free_stream]
+u = 1.0
+v = 0.0
+[seeding]
+line = [[0.4, -0.5], [0.4, 0.5]]
+relative_threshold = 0.05
+u_ref = 1.0
+"""
+
+
+class ParallelSeeding(ParticleChecks, unittest.TestCase):
+    def test_a_line_across_the_ranks_seeds_as_serial(self):
+        """tests/test_seeding.py's case (the vortex on the mesh, no particles at the start, a
+        seeding line at x = 0.4 from y = -0.5 to 0.5) to t = 1, serially and on 2 ranks
+        split at y = 0: the line's band lies on both ranks. Every step seeds as many
+        particles as the serial run, and the particles at t = 1 are the serial run's to
+        round-off (the seeded strengths follow the mesh vorticity, whose parallel round-off
+        they carry)."""
         with ofcase.workdir("parallel-seeding") as tmp:
             case = ofcase.copy_case(CONVECTED, os.path.join(tmp, "case"))
-            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "0.0333333333333333",
+            ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--end-time", "0.0333333333333333",
                        "--no-analyse", log="Allrun", timeout=TIMEOUT)
-            run = os.path.join(case, "runs", "vpm-h0.1")
-            with open(os.path.join(run, "constant", "vpmProperties.toml"), "a") as f:
-                f.write("\n[seeding]\nline = [[1.0, -0.5], [1.0, 0.5]]\nrelative_threshold = 0.05\n"
-                        "u_ref = 1.0\n")
+            run = os.path.join(case, "runs", "stock-h0.1")
+            for name in ofcase.time_dirs(run, include_zero=False):
+                shutil.rmtree(os.path.join(run, name))
+            ofcase.run(run, sys.executable, os.path.join(case, "setupFields"), ".",
+                       "--end-time", "1.1", log="setupFields", timeout=TIMEOUT)
+            ofcase.write_file(run, "constant/vpmProperties.toml", SEEDING)
+            ofcase.set_entry(run, "system/controlDict", "endTime", "1.0")
             par = decomposed_copy(run, os.path.join(tmp, "par"))
-            log = run_parallel(par, "vpmPisoFoam", check=False)
-            self.assertNotEqual(ofcase.last_returncode, 0)
-            self.assertIn("[seeding]", log)
-            self.assertIn("-parallel", log)
-            self.assertEqual(ofcase.time_dirs(os.path.join(par, "processor0"), include_zero=False), [])
-
+            with open(ofcase.run(run, "vpmPisoFoam", timeout=TIMEOUT)) as f:
+                serial_log = f.read()
+            par_log = run_parallel(par, "vpmPisoFoam")
+            ofcase.run(par, "reconstructPar", timeout=TIMEOUT)
+            counts = [[int(m) for m in re.findall(r"splitVelocity: seeded = (\d+)", log)]
+                      for log in (serial_log, par_log)]
+            print(f"\n  seeded per step, serial {sum(counts[0])} in all, parallel {sum(counts[1])}")
+            self.assertGreater(sum(counts[0]), 100)
+            self.assertEqual(counts[0], counts[1])
+            band = [re.search(r"seeding line reads the vorticity of (\d+) cells", log).group(1)
+                    for log in (serial_log, par_log)]
+            self.assertEqual(band[0], band[1])
+            end = last_time(run)
+            cols, s = particles(os.path.join(run, end, "uniform", "vpmParticles.csv"))
+            _, p = particles(os.path.join(par, end, "uniform", "vpmParticles.csv"))
+            self.assertParticlesMatch("seeding", end, cols, p, s)
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)

@@ -143,8 +143,8 @@ class splitVelocity
         scalar totalLibraryTime_;
         FixedList<scalar, 4> phaseTime_;
 
-        //- Seeding ([seeding] in vpmProperties.toml): the cells next to the line
-        //  whose vorticity the library reads (empty without seeding); this step's
+        //- Seeding ([seeding]): the cells next to the line whose vorticity the
+        //  library reads (-1: another rank's; empty without seeding); this step's
         //  particles seeded, wall time [s], and max|u~ + u^ - u|/max|u| after the
         //  transfer
         bool seeding_;

@@ -6,31 +6,80 @@
 
 #include "splitVelocity.H"
 #include "emptyFvPatch.H"
+#include "ListListOps.H"
 #include <vector>
 
 // The library's slices and point lists, unqualified (vpmLibrary.H)
 namespace Foam { using namespace vpmLibrary; }
 
+// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
+
+namespace
+{
+
+//- The processor patches' values of a field from the neighbours' cells, as
+//  correctBoundaryConditions does them, without touching the other patches
+void swapProcessorValues(Foam::volVectorField& vf)
+{
+    using namespace Foam;
+    volVectorField::Boundary& bf = vf.boundaryFieldRef();
+    const label nReq = Pstream::nRequests();
+    forAll(bf, patchi)
+    {
+        if (bf[patchi].coupled())
+        {
+            bf[patchi].initEvaluate(Pstream::defaultCommsType);
+        }
+    }
+    if (Pstream::defaultCommsType == Pstream::commsTypes::nonBlocking)
+    {
+        Pstream::waitRequests(nReq);
+    }
+    forAll(bf, patchi)
+    {
+        if (bf[patchi].coupled())
+        {
+            bf[patchi].evaluate(Pstream::defaultCommsType);
+        }
+    }
+}
+
+} // End anonymous namespace
+
+
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
 void Foam::splitVelocity::createSeeding()
 {
-    if (Pstream::parRun())
-    {
-        // The line's cells would have to be gathered from every rank and seeded alike
-        // on all (issue 19, not built yet): refused rather than seeded per rank
-        FatalErrorInFunction
-            << "[seeding] in " << configFile(mesh_.time()) << " with -parallel: seeding"
-            << " runs serially only for now. Run this case serially, or remove"
-            << " [seeding] to run it in parallel"
-            << exit(FatalError);
-    }
     // Cell sizes sqrt(V/depth) of the one-cell-thick 2D mesh: the library's test of
     // whether the line lies in the mesh
     const scalar depth = mesh_.bounds().span().z();
+    pointField centres(mesh_.C().primitiveField());
     scalarField size(sqrt(mesh_.V().field()/depth));
+
+    // Parallel: every rank sets the line up on the whole mesh's cells, rank by rank, so
+    // that all find the same band and seed the same particles; each reads the band's
+    // cells of its own (seedBand_ -1 for the others')
+    label offset = 0;
+    if (Pstream::parRun())
+    {
+        List<pointField> allCentres(Pstream::nProcs());
+        List<scalarField> allSizes(Pstream::nProcs());
+        allCentres[Pstream::myProcNo()] = centres;
+        allSizes[Pstream::myProcNo()] = size;
+        Pstream::gatherList(allCentres);
+        Pstream::scatterList(allCentres);
+        Pstream::gatherList(allSizes);
+        Pstream::scatterList(allSizes);
+        for (label proci = 0; proci < Pstream::myProcNo(); ++proci)
+        {
+            offset += allCentres[proci].size();
+        }
+        centres = ListListOps::combine<pointField>(allCentres, accessOp<pointField>());
+        size = ListListOps::combine<scalarField>(allSizes, accessOp<scalarField>());
+    }
     std::vector<double> x, y;
-    xy(mesh_.C().primitiveField(), x, y);
+    xy(centres, x, y);
     const rust::Vec<size_t> band
     (
         call
@@ -42,7 +91,8 @@ void Foam::splitVelocity::createSeeding()
     seedBand_.setSize(label(band.size()));
     forAll(seedBand_, i)
     {
-        seedBand_[i] = label(band[i]);
+        const label celli = label(band[i]) - offset;
+        seedBand_[i] = celli >= 0 && celli < mesh_.nCells() ? celli : -1;
     }
     Info<< "splitVelocity: seeding line reads the vorticity of " << band.size()
         << " cells" << endl;
@@ -75,6 +125,13 @@ Foam::scalar Foam::splitVelocity::curlZ(const label celli) const
             }
             const label i = facei - fp.start();
             Uf = Ut.boundaryField()[patchi][i];
+            if (fp.coupled())
+            {
+                // A processor patch's values are the neighbour's cells': the face value
+                // as an internal face's
+                const scalar wf = w.boundaryField()[patchi][i];
+                Uf = wf*Ut[celli] + (1 - wf)*Uf;
+            }
             Sf = mesh_.Sf().boundaryField()[patchi][i];
         }
         sum += Sf.x()*Uf.y() - Sf.y()*Uf.x();
@@ -114,6 +171,12 @@ void Foam::splitVelocity::transferSeeded()
     {
         volVectorField& Ul = level == 0 ? Ut : (level == 1 ? Ut.oldTime() : Ut.oldTime().oldTime());
         Ul.primitiveFieldRef() -= dUhat;
+        if (level > 0 && Pstream::parRun())
+        {
+            // An old time's processor values are the neighbour's cells' (ddtCorr
+            // interpolates it to the faces): swapped again, the other patches as they are
+            swapProcessorValues(Ul);
+        }
     }
     for (label level = 0; level <= phiT.nOldTimes(); ++level)
     {
@@ -152,10 +215,19 @@ void Foam::splitVelocity::seed()
 
     // The mesh's own vorticity, curl u~ (what the particles do not carry yet), at the
     // cells next to the line
-    std::vector<double> omega(seedBand_.size());
+    scalarList omega(seedBand_.size(), Zero);
     forAll(seedBand_, i)
     {
-        omega[i] = curlZ(seedBand_[i]);
+        if (seedBand_[i] >= 0)
+        {
+            omega[i] = curlZ(seedBand_[i]);
+        }
+    }
+    if (Pstream::parRun())
+    {
+        // Each band cell is one rank's: the sum is its value to the bit
+        Pstream::listCombineGather(omega, plusEqOp<scalar>());
+        Pstream::listCombineScatter(omega);
     }
     const size_t seeded = call
     (
