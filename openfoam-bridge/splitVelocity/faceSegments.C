@@ -5,7 +5,7 @@
 
 #include "faceSegments.H"
 #include "processorFvPatch.H"
-#include "syncTools.H"
+#include "processorFaces.H"
 
 // The library's slices and point lists, unqualified (vpmLibrary.H)
 namespace Foam { using namespace vpmLibrary; }
@@ -155,43 +155,29 @@ void Foam::faceSegments::toFaces
                 lineIntegral[s]*deltaCoeff*fp.magSf()[facei];
         }
     }
-    syncProcessorFaces(faceValue);
-}
 
-
-void Foam::faceSegments::syncProcessorFaces(surfaceScalarField& faceValue) const
-{
-    if (!Pstream::parRun())
+    // Each side integrated a processor face's segment one way: both take half the
+    // difference, F_A = (F_A - F_B)/2 = -F_B, one face force seen from either side
+    // (x - y is -(y - x) to the bit)
+    List<scalarField> patchValues(mesh_.boundary().size());
+    forAll(patchValues, patchi)
     {
-        return;
-    }
-    // Each side integrated the segment one way, to its FMM's tolerance: both take
-    // half the difference, F_A = (F_A - F_B)/2 = -F_B, one face force seen from either
-    // side (x - y is -(y - x) to the bit)
-    const label nInternal = mesh_.nInternalFaces();
-    scalarField boundaryValues(mesh_.nFaces() - nInternal, Zero);
-    forAll(mesh_.boundary(), patchi)
-    {
-        const fvPatch& fp = mesh_.boundary()[patchi];
-        if (fp.coupled())
+        if (mesh_.boundary()[patchi].coupled())
         {
-            SubList<scalar>(boundaryValues, fp.size(), fp.start() - nInternal) =
-                faceValue.boundaryField()[patchi];
+            patchValues[patchi] = faceValue.boundaryField()[patchi];
         }
     }
-    syncTools::syncBoundaryFaceList
+    combineProcessorFaces
     (
         mesh_,
-        boundaryValues,
+        patchValues,
         [](scalar& x, const scalar& y) { x = 0.5*(x - y); }
     );
-    forAll(mesh_.boundary(), patchi)
+    forAll(patchValues, patchi)
     {
-        const fvPatch& fp = mesh_.boundary()[patchi];
-        if (fp.coupled())
+        if (mesh_.boundary()[patchi].coupled())
         {
-            faceValue.boundaryFieldRef()[patchi] =
-                scalarField(SubList<scalar>(boundaryValues, fp.size(), fp.start() - nInternal));
+            faceValue.boundaryFieldRef()[patchi] = patchValues[patchi];
         }
     }
 }

@@ -72,16 +72,13 @@ public:
         ) const;
 
         //- Line integrals along the segments -> face values x deltaCoeff x |S_f|
-        //  (zero on the faces without a segment)
+        //  (zero on the faces without a segment; parallel: one value per processor
+        //  face, the two sides' evaluations antisymmetrised)
         void toFaces
         (
             const std::vector<double>& lineIntegral,
             surfaceScalarField& faceValue
         ) const;
-
-        //- Parallel: one value per processor face, the two sides' evaluations
-        //  antisymmetrised
-        void syncProcessorFaces(surfaceScalarField& faceValue) const;
 };
 
 

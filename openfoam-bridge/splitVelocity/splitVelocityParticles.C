@@ -6,56 +6,11 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
-#include "syncTools.H"
+#include "processorFaces.H"
 #include <vector>
 
 // The library's slices and point lists, unqualified (vpmLibrary.H)
 namespace Foam { using namespace vpmLibrary; }
-
-// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
-
-namespace
-{
-
-//- Both sides of each processor face take the mean of their two evaluations of u^
-//  there: each rank's FMM evaluates its own targets, each to the tolerance, and phi^
-//  must be one flux seen from either side (a + b is b + a to the bit)
-void syncProcessorFaces
-(
-    const Foam::fvMesh& mesh,
-    Foam::List<Foam::vectorField>& patchValues
-)
-{
-    using namespace Foam;
-    if (!Pstream::parRun())
-    {
-        return;
-    }
-    const label nInternal = mesh.nInternalFaces();
-    vectorField boundaryValues(mesh.nFaces() - nInternal, Zero);
-    forAll(mesh.boundary(), patchi)
-    {
-        const fvPatch& fp = mesh.boundary()[patchi];
-        if (fp.coupled())
-        {
-            SubList<vector>(boundaryValues, fp.size(), fp.start() - nInternal) =
-                patchValues[patchi];
-        }
-    }
-    syncTools::syncBoundaryFaceList(mesh, boundaryValues, plusEqOp<vector>());
-    forAll(mesh.boundary(), patchi)
-    {
-        const fvPatch& fp = mesh.boundary()[patchi];
-        if (fp.coupled())
-        {
-            patchValues[patchi] =
-                0.5*vectorField(SubList<vector>(boundaryValues, fp.size(), fp.start() - nInternal));
-        }
-    }
-}
-
-} // End anonymous namespace
-
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
@@ -133,7 +88,14 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
             ++k;
         }
     }
-    syncProcessorFaces(mesh_, faceUhat);
+    // Both sides of a processor face: the mean of their two evaluations, so that phi^
+    // is one flux seen from either side (a + b is b + a to the bit)
+    combineProcessorFaces
+    (
+        mesh_,
+        faceUhat,
+        [](vector& x, const vector& y) { x = 0.5*(x + y); }
+    );
     forAll(mesh_.boundary(), patchi)
     {
         phiHat.boundaryFieldRef()[patchi] = faceUhat[patchi] & Sf.boundaryField()[patchi];
