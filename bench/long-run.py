@@ -13,7 +13,9 @@ library's time per step, and writes
     bench/results/<date>-long-run.csv   the samples
     bench/results/<date>-long-run.md    the table, the drifts, the command and the date
 
-    bench/long-run.py [--steps N] [--sample N] [--out DIR]
+    bench/long-run.py [--steps N] [--sample N] [--drop-below F] [--out DIR]
+
+--drop-below sets [remesh] drop_below (the library's default when not given).
 
 It is a benchmark, not a test: ~20,000 x 15 ms, about 5-10 minutes on this machine.
 """
@@ -67,7 +69,7 @@ def rss_kib(pid):
     return None
 
 
-def prepare(tmp, steps):
+def prepare(tmp, steps, drop_below=None):
     case = ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"), os.path.join(tmp, "scene"))
     ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--end-time", "0.0333333333333333",
                "--no-analyse", log="Allrun", timeout=600)
@@ -99,7 +101,8 @@ def prepare(tmp, steps):
     text = text.replace("nNonOrthogonalCorrectors 0;", "nNonOrthogonalCorrectors 0;\n    pRefCell 0;\n    pRefValue 0;")
     with open(path, "w") as f:
         f.write(text)
-    ofcase.write_file(run, "constant/vpmProperties.toml", TOML)
+    toml = TOML if drop_below is None else TOML + f"[remesh]\ndrop_below = {drop_below!r}\n"
+    ofcase.write_file(run, "constant/vpmProperties.toml", toml)
     tp = os.path.join(run, "constant", "transportProperties")
     with open(tp) as f:
         text = f.read()
@@ -115,13 +118,14 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--sample", type=int, default=1000)
+    ap.add_argument("--drop-below", type=float, default=None)
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
     a = ap.parse_args()
     started = datetime.datetime.now(datetime.timezone.utc)
     commit = ofcase_commit()  # of the start: the solver on PATH is the one built then
     tmp = tempfile.mkdtemp(prefix="vpm-long-run-")
     try:
-        run = prepare(tmp, a.steps)
+        run = prepare(tmp, a.steps, a.drop_below)
         log_path = os.path.join(run, "log.vpmPisoFoam")
         samples = []
         t0 = time.time()
@@ -175,7 +179,8 @@ def main():
     lines = [
         f"# Long coupled run: {last['step']:,} steps of vpmPisoFoam",
         "",
-        f"`bench/long-run.py --steps {a.steps} --sample {a.sample}`, "
+        f"`bench/long-run.py --steps {a.steps} --sample {a.sample}"
+        + (f" --drop-below {a.drop_below!r}" if a.drop_below is not None else "") + "`, "
         f"{started:%Y-%m-%d %H:%M}–{finished:%H:%M} UTC, commit {commit} (at the start): the convected-vortex "
         "mesh (4,000 cells, dt = 1/30 s) with the scene's core held at rest in a closed slip box "
         "(nu = 1e-6 m2/s; the script's docstring). One sample every "

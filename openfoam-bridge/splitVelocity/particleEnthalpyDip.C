@@ -30,6 +30,36 @@ void Foam::particleEnthalpyDip::clear()
     cellDip_.clear();
     faceDip_.clear();
     patchFaceDip_.clear();
+    kept_.clear();
+    ++revision_;
+}
+
+
+const Foam::surfaceScalarField* Foam::particleEnthalpyDip::kept
+(
+    const word& name,
+    const labelList& from
+) const
+{
+    const auto it = kept_.find(name);
+    if (it == kept_.end() || !it->second.value.valid() || it->second.from != from)
+    {
+        return nullptr;
+    }
+    return &it->second.value();
+}
+
+
+void Foam::particleEnthalpyDip::keep
+(
+    const word& name,
+    const labelList& from,
+    const surfaceScalarField& value
+) const
+{
+    keptValue& k = kept_[name];
+    k.from = from;
+    k.value.reset(new surfaceScalarField(value));
 }
 
 

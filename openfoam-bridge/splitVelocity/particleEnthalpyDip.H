@@ -14,6 +14,9 @@ Description
     cells as wide along the normal as the centres are apart (latticeFaces); the face
     values are zero on the other faces.
 
+    It also keeps what vpmDip made of the dip (kept, keep): OpenFOAM makes a new
+    scheme object at every interpolation, so the scheme cannot keep it itself.
+
 SourceFiles
     particleEnthalpyDip.C
 
@@ -24,6 +27,8 @@ SourceFiles
 
 #include "fvCFD.H"
 #include "vpmLibrary.H"
+#include <map>
+#include <string>
 
 namespace Foam
 {
@@ -50,6 +55,17 @@ class particleEnthalpyDip
         //  static: once per run)
         mutable autoPtr<boolList> lattice_;
         mutable autoPtr<List<boolList>> patchLattice_;
+
+        //- Counts the clear()s: what vpmDip keys its kept values on
+        label revision_ = 0;
+
+        //- vpmDip's weights and corrections, by name, with what each came from
+        struct keptValue
+        {
+            labelList from;
+            autoPtr<surfaceScalarField> value;
+        };
+        mutable std::map<std::string, keptValue> kept_;
 
 
     // Private Member Functions
@@ -97,6 +113,23 @@ public:
 
         //- The particles moved: evaluate again at the next call
         void clear();
+
+        //- Changes at every clear()
+        label revision() const
+        {
+            return revision_;
+        }
+
+        //- The value kept under this name if it came from these inputs, else null
+        const surfaceScalarField* kept(const word& name, const labelList& from) const;
+
+        //- Keep a value under this name, with the inputs it came from
+        void keep
+        (
+            const word& name,
+            const labelList& from,
+            const surfaceScalarField& value
+        ) const;
 };
 
 

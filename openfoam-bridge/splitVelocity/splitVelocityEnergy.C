@@ -5,6 +5,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "profiling.H"
 #include <cmath>
 #include <vector>
 
@@ -19,6 +20,7 @@ Foam::tmp<Foam::volScalarField::Internal> Foam::splitVelocity::energySource
     const volVectorField& divTau
 ) const
 {
+    addProfiling(splitVelocity, "splitVelocity::energySource");
     const volVectorField::Internal& Uhat = UhatPtr_();
     const volVectorField::Internal& Ut = UtildePtr_();
     return
@@ -38,6 +40,7 @@ void Foam::splitVelocity::addEnergySource
     const bool fluxPressureWork
 ) const
 {
+    addProfiling(splitVelocity, "splitVelocity::addEnergySource");
     EEqn -= energySource(p, divTau);
     if (fluxPressureWork)
     {
@@ -107,6 +110,7 @@ void Foam::splitVelocity::checkEnergy
     const volScalarField& heAtOneKelvin
 ) const
 {
+    addProfiling(splitVelocity, "splitVelocity::checkEnergy");
     health_.checkEnergy(he, heAtOneKelvin);
 }
 

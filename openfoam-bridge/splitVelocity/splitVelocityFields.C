@@ -7,6 +7,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "profiling.H"
 #include "fvcCurl.H"
 #include "constrainHbyA.H"
 #include "fixedFluxExtrapolatedPressureFvPatchScalarField.H"
@@ -262,6 +263,7 @@ bool Foam::splitVelocity::initialVortexSuperposed() const
 
 void Foam::splitVelocity::constrainUtilde()
 {
+    addProfiling(splitVelocity, "splitVelocity::constrainUtilde");
     boundaries_->constrain(U_, *UhatPtr_, *UtildePtr_);
 }
 
@@ -313,6 +315,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::constrainHbyA
     const volScalarField& p
 ) const
 {
+    addProfiling(splitVelocity, "splitVelocity::constrainHbyA");
     if (!active())
     {
         return Foam::constrainHbyA(tHbyA, Ut, p);
@@ -347,6 +350,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::constrainHbyA
 
 void Foam::splitVelocity::correctPhiTilde(const surfaceScalarField& phi)
 {
+    addProfiling(splitVelocity, "splitVelocity::correctPhiTilde");
     if (!active())
     {
         return;
@@ -357,6 +361,7 @@ void Foam::splitVelocity::correctPhiTilde(const surfaceScalarField& phi)
 
 void Foam::splitVelocity::correctU()
 {
+    addProfiling(splitVelocity, "splitVelocity::correctU");
     if (!active())
     {
         return;

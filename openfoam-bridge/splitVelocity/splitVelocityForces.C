@@ -6,6 +6,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "profiling.H"
 #include <vector>
 
 // The library's slices and point lists, unqualified (vpmLibrary.H)
@@ -15,6 +16,7 @@ namespace Foam { using namespace vpmLibrary; }
 
 void Foam::splitVelocity::evaluateCellAcceleration()
 {
+    addProfiling(splitVelocity, "splitVelocity::evaluateCellAcceleration");
     const volVectorField& Ut = *UtildePtr_;
     const label nCells = mesh_.nCells();
     std::vector<double> uc(nCells), vc(nCells), ax(nCells), ay(nCells);
@@ -44,6 +46,7 @@ void Foam::splitVelocity::evaluateCellAcceleration()
 
 void Foam::splitVelocity::faceSources()
 {
+    addProfiling(splitVelocity, "splitVelocity::faceSources");
     const label nSeg = segments_->size();
     std::vector<double> ua(nSeg), va(nSeg), ub(nSeg), vb(nSeg), lineIntegral(nSeg);
     segments_->ends(*UtildePtr_, ua, va, ub, vb);
@@ -107,6 +110,7 @@ Foam::tmp<Foam::surfaceScalarField> Foam::splitVelocity::momentumFaceForce
     const volScalarField& muEff
 ) const
 {
+    addProfiling(splitVelocity, "splitVelocity::momentumFaceForce");
     if (!faceLaplacianPtr_.valid())
     {
         return rhof*faceForce();
@@ -143,6 +147,7 @@ void Foam::splitVelocity::writeCellForceChecks
 
 void Foam::splitVelocity::updateSources()
 {
+    addProfiling(splitVelocity, "splitVelocity::updateSources");
     if (!active())
     {
         return;
@@ -162,6 +167,7 @@ void Foam::splitVelocity::updateMomentumForce
     const bool gaussGradp
 )
 {
+    addProfiling(splitVelocity, "splitVelocity::updateMomentumForce");
     if (!active())
     {
         return;
@@ -192,6 +198,7 @@ Foam::tmp<Foam::volVectorField> Foam::splitVelocity::momentumForce
     const volScalarField& p
 ) const
 {
+    addProfiling(splitVelocity, "splitVelocity::momentumForce");
     if (!active())
     {
         return -fvc::grad(p);
@@ -216,6 +223,7 @@ void Foam::splitVelocity::addToPhiHbyA
     const surfaceScalarField& rAUf
 ) const
 {
+    addProfiling(splitVelocity, "splitVelocity::addToPhiHbyA");
     if (!active())
     {
         return;

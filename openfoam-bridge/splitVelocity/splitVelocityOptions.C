@@ -20,6 +20,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "profiling.H"
 #include "fvOptionList.H"
 
 // * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
@@ -107,6 +108,7 @@ Foam::tmp<Foam::fvVectorMatrix> Foam::splitVelocity::momentumOptions
     fv::optionList& fvOptions
 )
 {
+    addProfiling(splitVelocity, "splitVelocity::momentumOptions");
     if (!active())
     {
         return fvOptions(U_);
@@ -129,6 +131,7 @@ Foam::tmp<Foam::fvVectorMatrix> Foam::splitVelocity::momentumOptions
     const volScalarField& rho
 )
 {
+    addProfiling(splitVelocity, "splitVelocity::momentumOptions");
     if (!active())
     {
         return fvOptions(rho, U_);
@@ -151,6 +154,7 @@ void Foam::splitVelocity::constrainOptions
     fvVectorMatrix& UEqn
 )
 {
+    addProfiling(splitVelocity, "splitVelocity::constrainOptions");
     fvOptions.constrain(UEqn);
     if (!optionsOnU(fvOptions))
     {
@@ -180,6 +184,7 @@ void Foam::splitVelocity::constrainOptions
 
 void Foam::splitVelocity::correctOptions(fv::optionList& fvOptions)
 {
+    addProfiling(splitVelocity, "splitVelocity::correctOptions");
     if (!active())
     {
         fvOptions.correct(U_);

@@ -6,6 +6,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "profiling.H"
 #include "processorFaces.H"
 #include <vector>
 
@@ -49,6 +50,7 @@ void Foam::splitVelocity::createPointSets()
 
 void Foam::splitVelocity::evaluate(scalar t, bool withSource)
 {
+    addProfiling(splitVelocity, "splitVelocity::evaluate");
     volVectorField& Uhat = *UhatPtr_;
     surfaceScalarField& phiHat = *phiHatPtr_;
 
@@ -137,6 +139,7 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
 
 void Foam::splitVelocity::correct()
 {
+    addProfiling(splitVelocity, "splitVelocity::correct");
     if (!active())
     {
         return;

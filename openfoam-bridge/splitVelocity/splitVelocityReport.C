@@ -6,6 +6,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "profiling.H"
 #include "OFstream.H"
 #include <cmath>
 #include <vector>
@@ -125,6 +126,7 @@ void Foam::splitVelocity::beginWrite() const
 
 void Foam::splitVelocity::write()
 {
+    addProfiling(splitVelocity, "splitVelocity::write");
     if (!active() || !mesh_.time().writeTime())
     {
         return;
@@ -152,6 +154,7 @@ void Foam::splitVelocity::write()
 
 void Foam::splitVelocity::report() const
 {
+    addProfiling(splitVelocity, "splitVelocity::report");
     if (!active())
     {
         return;

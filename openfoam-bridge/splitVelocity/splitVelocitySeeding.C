@@ -5,6 +5,7 @@
 \*---------------------------------------------------------------------------*/
 
 #include "splitVelocity.H"
+#include "profiling.H"
 #include "emptyFvPatch.H"
 #include "ListListOps.H"
 #include <vector>
@@ -199,6 +200,7 @@ void Foam::splitVelocity::transferSeeded()
 
 void Foam::splitVelocity::seed()
 {
+    addProfiling(splitVelocity, "splitVelocity::seed");
     seededNow_ = 0;
     seedTime_ = 0;
     if (!active() || !seeding_)

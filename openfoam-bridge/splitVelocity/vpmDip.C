@@ -32,6 +32,15 @@ Description
     the named scheme's value. Without particles carrying a dip (no coupling, seeded
     particles only) it is the named scheme, value for value.
 
+    A compressible step interpolates rho a dozen times (pEqn, the hat mass flux, the
+    face force, phi~), mostly with nothing changed in between, and each call costs two
+    corrections of the named scheme: the weights and the correction are kept (by
+    particleEnthalpyDip, as OpenFOAM makes a new scheme object at every call) and given
+    again while the field, the thermodynamic fields the factor reads (psi and T; p too
+    for e: their event numbers, OpenFOAM's count of each change), the flux of a
+    flux-dependent scheme, the particles' dip and the time are those they were
+    computed from.
+
 SourceFiles
     vpmDip.C
 
@@ -41,6 +50,7 @@ SourceFiles
 #include "surfaceInterpolationScheme.H"
 #include "fluidThermo.H"
 #include "addToRunTimeSelectionTable.H"
+#include "profiling.H"
 
 namespace Foam
 {
@@ -54,6 +64,27 @@ class vpmDip
 
     //- The scheme that interpolates the rest
     tmp<surfaceInterpolationScheme<scalar>> rest_;
+
+    //- Its specification as given (e.g. "limitedLinear 1"), and the flux it was
+    //  made with (null without): part of the name a kept value is kept under
+    string restSpec_;
+    const surfaceScalarField* faceFlux_ = nullptr;
+
+    //- The tokens left in the scheme's specification, as text
+    static string remaining(Istream& is)
+    {
+        string spec;
+        if (ITstream* its = dynamic_cast<ITstream*>(&is))
+        {
+            for (label i = its->tokenIndex(); i < its->size(); ++i)
+            {
+                OStringStream os;
+                os << (*its)[i];
+                spec += " " + os.str();
+            }
+        }
+        return spec;
+    }
 
     void readField(Istream& is)
     {
@@ -104,6 +135,41 @@ class vpmDip
         );
     }
 
+    //- What a kept value was computed from (class notes): the event numbers of
+    //  the field, of the thermodynamic fields its factor reads and of the flux,
+    //  the particles' dip and the time
+    labelList from(const volScalarField& vf, const particleEnthalpyDip& hHat) const
+    {
+        labelList in(7, label(-1));
+        in[0] = vf.eventNo();
+        in[1] = hHat.revision();
+        in[2] = mesh().time().timeIndex();
+        const fluidThermo* thermo =
+            mesh().findObject<fluidThermo>(basicThermo::dictName);
+        if (thermo && field_ != "h")
+        {
+            in[3] = thermo->psi().eventNo();
+            in[4] = thermo->T().eventNo();
+            in[5] = field_ == "e" ? thermo->p().eventNo() : label(-1);
+        }
+        in[6] = faceFlux_ ? faceFlux_->eventNo() : label(-1);
+        return in;
+    }
+
+    //- The name a value is kept under
+    word keptName(const word& what, const volScalarField& vf) const
+    {
+        return
+            "vpmDip::" + what + "(" + field_ + "," + vf.name() + "," + restSpec_
+          + "," + (faceFlux_ ? faceFlux_->name() : word("none")) + ")";
+    }
+
+    //- A copy of a kept value
+    static tmp<surfaceScalarField> copy(const surfaceScalarField& kept)
+    {
+        return tmp<surfaceScalarField>(new surfaceScalarField(kept));
+    }
+
 public:
 
     TypeName("vpmDip");
@@ -113,14 +179,17 @@ public:
         surfaceInterpolationScheme<scalar>(mesh)
     {
         readField(is);
+        restSpec_ = remaining(is);
         rest_ = surfaceInterpolationScheme<scalar>::New(mesh, is);
     }
 
     vpmDip(const fvMesh& mesh, const surfaceScalarField& faceFlux, Istream& is)
     :
-        surfaceInterpolationScheme<scalar>(mesh)
+        surfaceInterpolationScheme<scalar>(mesh),
+        faceFlux_(&faceFlux)
     {
         readField(is);
+        restSpec_ = remaining(is);
         rest_ = surfaceInterpolationScheme<scalar>::New(mesh, faceFlux, is);
     }
 
@@ -135,7 +204,18 @@ public:
         {
             return rest_().weights(vf);
         }
-        return rest_().weights(volScalarField("rest", vf - factor(vf)*hHat->cells()));
+        const labelList in(from(vf, *hHat));
+        const word name(keptName("weights", vf));
+        if (const surfaceScalarField* w = hHat->kept(name, in))
+        {
+            return copy(*w);
+        }
+        tmp<surfaceScalarField> w
+        (
+            rest_().weights(volScalarField("rest", vf - factor(vf)*hHat->cells()))
+        );
+        hHat->keep(name, in, w());
+        return w;
     }
 
     bool corrected() const
@@ -152,6 +232,26 @@ public:
         {
             return rest_().correction(vf);
         }
+        const labelList in(from(vf, *hHat));
+        const word name(keptName("correction", vf));
+        if (const surfaceScalarField* c = hHat->kept(name, in))
+        {
+            return copy(*c);
+        }
+        tmp<surfaceScalarField> c(evaluateCorrection(vf, *hHat));
+        hHat->keep(name, in, c());
+        return c;
+    }
+
+    //- The correction, computed (the scheme notes)
+    tmp<surfaceScalarField> evaluateCorrection
+    (
+        const volScalarField& vf,
+        const particleEnthalpyDip& dipSource
+    ) const
+    {
+        addProfiling(vpmDip, "vpmDip::evaluateCorrection." + field_);
+        const particleEnthalpyDip* hHat = &dipSource;
         const tmp<volScalarField> f(factor(vf));
         const volScalarField dip("dip", f()*hHat->cells());
         const volScalarField rest("rest", vf - dip);

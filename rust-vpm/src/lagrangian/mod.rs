@@ -1,9 +1,11 @@
 //! The particle method: analytic vortices on lattices (Eq. 31), ω̂ and ∇²û at points
-//! (Eqs. 4, 8), RK4 convection (Eq. 7), PSE diffusion (Eq. 8) and remeshing.
+//! (Eqs. 4, 8), RK4 convection (Eq. 7), PSE diffusion (Eq. 8), remeshing and
+//! the conservative pruning of its weak nodes.
 
 pub mod diffusion;
 pub mod integrate;
 pub mod neighbours;
+pub mod prune;
 pub mod remesh;
 pub mod vortices;
 pub mod vorticity;

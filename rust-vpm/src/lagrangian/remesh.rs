@@ -21,11 +21,14 @@
 //!
 //! M4′ reproduces polynomials up to degree 2, so the total circulation, the linear impulse
 //! and the angular impulse are kept exactly (to round-off). A particle already on a node
-//! stays there unchanged (W(0) = 1, W(±1) = W(±2) = 0). Nodes whose strength is below
-//! `drop_below` × the largest |Γ| are dropped, or the lattice would grow by a ring per remesh.
+//! stays there unchanged (W(0) = 1, W(±1) = W(±2) = 0). Nodes whose strength is at most
+//! `drop_below` × the largest |Γ| are pruned, or the lattice would grow by a ring per
+//! remesh; their strength goes to the kept nodes around them with the same three
+//! invariants kept ([`crate::lagrangian::prune`]).
 
 use crate::config::{fail, Check, Seg::Key};
 use crate::error::{Result, VpmError};
+use crate::lagrangian::prune::prune;
 use crate::lagrangian::vortices::MAX_PARTICLES;
 use crate::particles::Particles;
 use serde::Deserialize;
@@ -49,7 +52,7 @@ pub struct Lattice {
     pub origin: (f64, f64),
     pub h: f64,
     pub sigma: f64,
-    /// Relative strength below which a node is dropped.
+    /// Relative strength at or below which a node is pruned (`prune`).
     pub drop_below: f64,
 }
 
@@ -107,14 +110,12 @@ impl Lattice {
             }
         }
         let g_max = nodes.values().fold(0.0f64, |m, n| m.max(n.0.abs()));
-        let cut = self.drop_below * g_max;
+        // Pruned by Γ alone, so remeshing is the same with and without a dip; the
+        // seeded dip ends where the circulation does (`dip`), so little goes with them.
+        prune(&mut nodes, self.drop_below * g_max);
         let mut out = Particles::with_capacity(nodes.len());
         for ((i, j), (g, q)) in nodes {
-            // Kept by Γ alone, so remeshing is the same with and without a dip; the
-            // seeded dip ends where the circulation does (`dip`), so little goes with them.
-            if g.abs() > cut {
-                out.push_with_h_dip(x0 + i as f64 * self.h, y0 + j as f64 * self.h, g, self.sigma, q);
-            }
+            out.push_with_h_dip(x0 + i as f64 * self.h, y0 + j as f64 * self.h, g, self.sigma, q);
         }
         Ok(out)
     }
@@ -175,13 +176,16 @@ pub struct RemeshConfig {
     /// Remesh once the fastest-spinning particle has turned this many radians; 0 = never.
     #[serde(default = "one_radian")]
     pub rotation: f64,
-    /// Drop lattice nodes whose |Γ| is below this fraction of the largest.
+    /// Prune lattice nodes whose |Γ| is at most this fraction of the largest, their
+    /// strength given to the kept nodes around them (`prune`).
     #[serde(default = "default_drop_below")]
     pub drop_below: f64,
 }
 
+/// 1e-4: on a remeshed Lamb–Oseen core (r_c = 5 h) it keeps half the nodes of an
+/// unpruned remesh at the same vorticity error (`prune` tests); 1e-3 costs 50% more error.
 fn default_drop_below() -> f64 {
-    1e-6
+    1e-4
 }
 
 impl RemeshConfig {
