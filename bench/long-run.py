@@ -13,9 +13,10 @@ library's time per step, and writes
     bench/results/<date>-long-run.csv   the samples
     bench/results/<date>-long-run.md    the table, the drifts, the command and the date
 
-    bench/long-run.py [--steps N] [--sample N] [--drop-below F] [--out DIR]
+    bench/long-run.py [--steps N] [--sample N] [--drop-below F] [--tag T] [--out DIR]
 
---drop-below sets [remesh] drop_below (the library's default when not given).
+--drop-below sets [remesh] drop_below (the library's default when not given); --tag T
+names the files <date>-long-run-T.*.
 
 It is a benchmark, not a test: ~20,000 x 15 ms, about 5-10 minutes on this machine.
 """
@@ -119,6 +120,7 @@ def main():
     ap.add_argument("--steps", type=int, default=20000)
     ap.add_argument("--sample", type=int, default=1000)
     ap.add_argument("--drop-below", type=float, default=None)
+    ap.add_argument("--tag", default=None)
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
     a = ap.parse_args()
     started = datetime.datetime.now(datetime.timezone.utc)
@@ -168,7 +170,7 @@ def main():
         raise
     finished = datetime.datetime.now(datetime.timezone.utc)
     os.makedirs(a.out, exist_ok=True)
-    stem = os.path.join(a.out, f"{started:%Y-%m-%d}-long-run")
+    stem = os.path.join(a.out, f"{started:%Y-%m-%d}-long-run" + (f"-{a.tag}" if a.tag else ""))
     with open(stem + ".csv", "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(samples[0].keys()))
         w.writeheader()
@@ -180,7 +182,8 @@ def main():
         f"# Long coupled run: {last['step']:,} steps of vpmPisoFoam",
         "",
         f"`bench/long-run.py --steps {a.steps} --sample {a.sample}"
-        + (f" --drop-below {a.drop_below!r}" if a.drop_below is not None else "") + "`, "
+        + (f" --drop-below {a.drop_below!r}" if a.drop_below is not None else "")
+        + (f" --tag {a.tag}" if a.tag else "") + "`, "
         f"{started:%Y-%m-%d %H:%M}–{finished:%H:%M} UTC, commit {commit} (at the start): the convected-vortex "
         "mesh (4,000 cells, dt = 1/30 s) with the scene's core held at rest in a closed slip box "
         "(nu = 1e-6 m2/s; the script's docstring). One sample every "
