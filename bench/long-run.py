@@ -70,11 +70,13 @@ def rss_kib(pid):
     return None
 
 
-def prepare(tmp, steps, drop_below=None):
+def prepare(tmp, steps, drop_below=None, h=0.1):
+    """The closed box on the scene's mesh of spacing h (m), dt = h/3 s (the scene's)."""
     case = ofcase.copy_case(os.path.join(REPO, "cases", "convected-vortex"), os.path.join(tmp, "scene"))
-    ofcase.run(case, "./Allrun", "--only", "stock-h0.1", "--end-time", "0.0333333333333333",
+    variant = f"stock-h{h:g}"
+    ofcase.run(case, "./Allrun", "--only", variant, "--end-time", repr(h / 3.0),
                "--no-analyse", log="Allrun", timeout=600)
-    run = os.path.join(case, "runs", "stock-h0.1")
+    run = os.path.join(case, "runs", variant)
     for t in ofcase.time_dirs(run, include_zero=False):
         shutil.rmtree(os.path.join(run, t))
     path = os.path.join(run, "0", "U")
@@ -109,7 +111,7 @@ def prepare(tmp, steps, drop_below=None):
         text = f.read()
     with open(tp, "w") as f:
         f.write(re.sub(r"(nu\s+\[[^\]]*\]\s*)[0-9.eE+-]+", r"\g<1>1e-6", text))
-    dt = 1.0 / 30.0
+    dt = h / 3.0
     ofcase.set_entry(run, "system/controlDict", "endTime", repr(steps * dt))
     ofcase.set_entry(run, "system/controlDict", "writeInterval", str(max(steps // 4, 1)))
     return run

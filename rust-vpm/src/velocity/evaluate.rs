@@ -14,13 +14,21 @@ use crate::velocity::result::{Evaluation, Induced, MethodUsed, Timings};
 use std::time::Instant;
 
 /// Cost model: direct summation costs N·M kernel evaluations; the FMM costs about
-/// `FMM_POINT_COST` kernel evaluations' worth per point (its near field of a few hundred
-/// pairs per target at the default tolerance, plus tree and expansions: ~2 µs per point
-/// against ~1e-8 s per kernel evaluation in `vpm bench`). Direct wins when
-/// N·M < FMM_POINT_COST·(N + M), i.e. below ~600 particles interacting with themselves.
+/// `FMM_SOURCE_COST` kernel evaluations' worth per source (tree, P2M, the near field of a
+/// few hundred pairs at the default tolerance) and `FMM_TARGET_COST` per target (far
+/// targets take one expansion each, eight to a vectorised block: `fmm/far_targets.rs`).
+/// Direct wins when N·M < FMM_SOURCE_COST·N + FMM_TARGET_COST·M: below ~700 particles
+/// acting on themselves, and below ~150 sources acting on many more targets. The constants
+/// come from the convected-vortex scene's own evaluations (2026-12-25, its `./Allrun --only
+/// vpm-h0.1` with `[fmm] method` "direct" and "fmm" at 291 particles): on themselves (the
+/// advance) the FMM took 2.4× direct's time, on the 28,000 mesh points (the face sources)
+/// 0.54×. One cost per point for both (300, the model before) sent 291 particles on 28,000
+/// points to direct summation at twice the FMM's time.
 pub fn prefer_direct(n_sources: usize, n_targets: usize) -> bool {
-    const FMM_POINT_COST: f64 = 300.0;
-    (n_sources as f64) * (n_targets as f64) < FMM_POINT_COST * (n_sources + n_targets) as f64
+    const FMM_SOURCE_COST: f64 = 550.0;
+    const FMM_TARGET_COST: f64 = 150.0;
+    (n_sources as f64) * (n_targets as f64)
+        < FMM_SOURCE_COST * n_sources as f64 + FMM_TARGET_COST * n_targets as f64
 }
 
 /// Check target coordinates, naming the first bad one.
