@@ -14,7 +14,8 @@ count from the coupled log, the medians, the ratios of medians measured in this 
 
 BIN_A and BIN_B are directories holding vpmPisoFoam and vpmRhoPimpleFoam (a build's
 openfoam-bridge/bin, or VPM_BIN_DIR of scripts/build-openfoam.sh); each is put first on
-PATH for its runs. The stock solver is OpenFOAM's.
+PATH for its runs. The stock solver is OpenFOAM's. Label each build by the commit it was
+made from: the table names the labels.
 """
 
 import argparse
@@ -61,19 +62,6 @@ def last_result(case, variant):
     with open(path) as f:
         rows = [r for r in csv.DictReader(f) if r.get("variant") == variant]
     return rows[-1] if rows else None
-
-
-def commit_of(bin_dir):
-    """The commit a build's tree was at, if its directory lies in a git checkout."""
-    probe = os.path.abspath(bin_dir)
-    while probe != os.path.dirname(probe) and not os.path.exists(os.path.join(probe, ".git")):
-        probe = os.path.dirname(probe)
-    try:
-        out = subprocess.run(["git", "-C", probe, "describe", "--always", "--dirty=+modified"],
-                             capture_output=True, text=True, check=True).stdout.strip()
-        return out or "unknown"
-    except (subprocess.CalledProcessError, FileNotFoundError):
-        return "unknown"
 
 
 def main():
@@ -128,7 +116,7 @@ def main():
         f"# {a.scene}: {a.coupled} with two builds, beside {a.stock}",
         "",
         f"`{cmd}`, {started:%Y-%m-%d %H:%M}–{finished:%H:%M} UTC, on this 2-core machine; "
-        f"{a.label_a} = {a.a} (at {commit_of(a.a)}), {a.label_b} = {a.b} (at {commit_of(a.b)}). "
+        f"{a.label_a} = {a.a}, {a.label_b} = {a.b} (the labels name the commits the builds were made from). "
         f"Each repeat runs {a.stock}, then {a.coupled} with {a.label_a}'s solvers, then with "
         f"{a.label_b}'s, in one copy of the scene. Wall: the solver alone (the Allrun's wallTime).",
         "",
