@@ -164,6 +164,25 @@ class vpmDip
           + "," + (faceFlux_ ? faceFlux_->name() : word("none")) + ")";
     }
 
+    //- The kept value if every rank has it: computing it exchanges processor-patch
+    //  values, so a rank must not skip what another computes (the event numbers are
+    //  each rank's own)
+    static const surfaceScalarField* keptEverywhere
+    (
+        const particleEnthalpyDip& hHat,
+        const word& name,
+        const labelList& in
+    )
+    {
+        const surfaceScalarField* kept = hHat.kept(name, in);
+        bool everywhere = kept != nullptr;
+        if (Pstream::parRun())
+        {
+            reduce(everywhere, andOp<bool>());
+        }
+        return everywhere ? kept : nullptr;
+    }
+
     //- A copy of a kept value
     static tmp<surfaceScalarField> copy(const surfaceScalarField& kept)
     {
@@ -206,7 +225,7 @@ public:
         }
         const labelList in(from(vf, *hHat));
         const word name(keptName("weights", vf));
-        if (const surfaceScalarField* w = hHat->kept(name, in))
+        if (const surfaceScalarField* w = keptEverywhere(*hHat, name, in))
         {
             return copy(*w);
         }
@@ -234,7 +253,7 @@ public:
         }
         const labelList in(from(vf, *hHat));
         const word name(keptName("correction", vf));
-        if (const surfaceScalarField* c = hHat->kept(name, in))
+        if (const surfaceScalarField* c = keptEverywhere(*hHat, name, in))
         {
             return copy(*c);
         }
