@@ -13,10 +13,10 @@ library's time per step, and writes
     bench/results/<date>-long-run.csv   the samples
     bench/results/<date>-long-run.md    the table, the drifts, the command and the date
 
-    bench/long-run.py [--steps N] [--sample N] [--drop-below F] [--tag T] [--out DIR]
+    bench/long-run.py [--steps N] [--sample N] [--drop-below F] [--tag T] [--h H] [--out DIR]
 
 --drop-below sets [remesh] drop_below (the library's default when not given); --tag T
-names the files <date>-long-run-T.*.
+names the files <date>-long-run-T.*; --h takes the scene's mesh of that spacing (dt = h/3).
 
 It is a benchmark, not a test: ~20,000 x 15 ms, about 5-10 minutes on this machine.
 """
@@ -123,13 +123,14 @@ def main():
     ap.add_argument("--sample", type=int, default=1000)
     ap.add_argument("--drop-below", type=float, default=None)
     ap.add_argument("--tag", default=None)
+    ap.add_argument("--h", type=float, default=0.1)
     ap.add_argument("--out", default=os.path.join(HERE, "results"))
     a = ap.parse_args()
     started = datetime.datetime.now(datetime.timezone.utc)
     commit = ofcase_commit()  # of the start: the solver on PATH is the one built then
     tmp = tempfile.mkdtemp(prefix="vpm-long-run-")
     try:
-        run = prepare(tmp, a.steps, a.drop_below)
+        run = prepare(tmp, a.steps, a.drop_below, a.h)
         log_path = os.path.join(run, "log.vpmPisoFoam")
         samples = []
         t0 = time.time()
@@ -185,9 +186,9 @@ def main():
         "",
         f"`bench/long-run.py --steps {a.steps} --sample {a.sample}"
         + (f" --drop-below {a.drop_below!r}" if a.drop_below is not None else "")
-        + (f" --tag {a.tag}" if a.tag else "") + "`, "
+        + (f" --tag {a.tag}" if a.tag else "") + (f" --h {a.h:g}" if a.h != 0.1 else "") + "`, "
         f"{started:%Y-%m-%d %H:%M}–{finished:%H:%M} UTC, commit {commit} (at the start): the convected-vortex "
-        "mesh (4,000 cells, dt = 1/30 s) with the scene's core held at rest in a closed slip box "
+        f"mesh (h = {a.h:g} m, dt = h/3 s) with the scene's core held at rest in a closed slip box "
         "(nu = 1e-6 m2/s; the script's docstring). One sample every "
         f"{a.sample} steps: the solver's resident memory, the log's invariants and the library's "
         "mean time per step over the samples' window.",
