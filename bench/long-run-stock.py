@@ -22,7 +22,6 @@ import importlib.util
 import math
 import os
 import shutil
-import subprocess
 import sys
 import tempfile
 
