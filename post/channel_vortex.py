@@ -61,12 +61,37 @@ def load(case):
         vortices = d.get("vortex", [])
         if len(vortices) != 1:
             raise SystemExit(f"{toml_path}: expected exactly one [[vortex]]")
-        for k in ("gamma", "core_radius", "x", "y"):
-            p[k] = float(vortices[0][k])
+        v = vortices[0]
+        if v.get("kind") == "table":
+            # The exact solution is Lamb-Oseen's: a table is accepted when it tabulates
+            # the scene's own core (DEFAULTS), the test of a tabulated profile
+            check_lamb_oseen_table(toml_path, v.get("profile", {}), p["gamma"], p["core_radius"])
+            keys = ("x", "y")
+        else:
+            keys = ("gamma", "core_radius", "x", "y")
+        for k in keys:
+            p[k] = float(v[k])
         fs = d.get("free_stream", {})
         p["u"] = float(fs.get("u", p["u"]))
         p["v"] = float(fs.get("v", p["v"]))
     return p
+
+
+def check_lamb_oseen_table(path, profile, gamma, rc):
+    """A [vortex.profile] table must be the Lamb-Oseen core (gamma, rc) to 1e-6 of its
+    peak velocity: the exact solution here knows no other core."""
+    r = [float(x) for x in profile.get("r", [])]
+    u = [float(x) for x in profile.get("u_theta", [])]
+    if not r or len(r) != len(u):
+        raise SystemExit(f"{path}: [vortex.profile] needs r and u_theta of one length")
+    peak = 0.319 * abs(gamma) / rc
+    for ri, ui in zip(r, u):
+        exact = 0.0 if ri == 0 else gamma / (2 * math.pi * ri) * -math.expm1(-ri * ri / rc ** 2)
+        if abs(ui - exact) > 1e-6 * peak:
+            raise SystemExit(
+                f"{path}: the tabulated u_theta at r = {ri} is {ui}, the Lamb-Oseen core of "
+                f"gamma {gamma}, core_radius {rc} has {exact}: the exact solution of this "
+                "scene is that core, so a table must tabulate it")
 
 
 class Exact:

@@ -7,12 +7,16 @@ L2 vorticity error <= 0.03, peak >= 0.97 of the exact field at the same cells, c
 
 A restart from a written time reproduces the uninterrupted run to round-off.
 
+A tabulated core ([[vortex]] kind = "table", the scene's Lamb-Oseen u_theta at 41 radii to
+4 r_c) gives the analytic core's accuracy (issue 21: L2 within 1.5x; here within 1.05x).
+
 Bad input: an unknown key in constant/vpmProperties.toml, and a velocity condition the split
 velocity does not support, must stop vpmPisoFoam with a message naming where, and leave
 no time directory behind.
 """
 
 import csv
+import math
 import os
 import re
 import sys
@@ -59,6 +63,42 @@ class ConvectedVortexShort(unittest.TestCase):
             # Particles are written with the fields, for restarts.
             self.assertTrue(os.path.isfile(os.path.join(case, "runs", "vpm-h0.1", "1", "uniform",
                                                         "vpmParticles.csv")))
+
+
+def tabulate_the_core(case, n=40, r_end=0.4):
+    """Replace the case's [[vortex]] by a table of its own Lamb-Oseen u_theta."""
+    path = os.path.join(case, "constant", "vpmProperties.toml")
+    with open(path) as f:
+        text = f.read()
+    gamma, rc = 0.5, 0.1
+    assert 'gamma = 0.5' in text and 'core_radius = 0.1' in text, "the scene's vortex changed"
+    r = [r_end * k / n for k in range(n + 1)]
+    u = [0.0 if x == 0 else gamma / (2 * math.pi * x) * -math.expm1(-x * x / rc ** 2) for x in r]
+    table = ('[[vortex]]\nkind = "table"\nx = 0.0\ny = 0.0\n[vortex.profile]\n'
+             f'r = [{", ".join(repr(x) for x in r)}]\n'
+             f'u_theta = [{", ".join(repr(x) for x in u)}]\n')
+    with open(path, "w") as f:
+        f.write(text[:text.index("[[vortex]]")] + table)
+
+
+class TabulatedCore(unittest.TestCase):
+    def test_a_tabulated_core_is_as_accurate_as_the_analytic_one(self):
+        with ofcase.workdir("convected-vortex-table") as tmp:
+            l2, peak = {}, {}
+            for kind in ("lamb-oseen", "table"):
+                case = ofcase.copy_case(CASE, os.path.join(tmp, kind))
+                if kind == "table":
+                    tabulate_the_core(case)
+                ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", "--end-time", "1", "--no-analyse",
+                           log="Allrun", timeout=600)
+                ofcase.run(case, "./analyse", "--no-plot", log="analyse", timeout=300)
+                row = {float(r["t"]): r for r in results(case)}[1.0]
+                l2[kind], peak[kind] = float(row["l2_error"]), float(row["peak_ratio"])
+            print(f"\n  t = 1: tabulated core L2 {l2['table']:.5f}, peak {peak['table']:.4f}; "
+                  f"analytic L2 {l2['lamb-oseen']:.5f}, peak {peak['lamb-oseen']:.4f}")
+            self.assertLessEqual(l2["table"], 1.05 * l2["lamb-oseen"])
+            self.assertLessEqual(l2["table"], 0.03)
+            self.assertAlmostEqual(peak["table"], peak["lamb-oseen"], delta=0.005)
 
 
 class Restart(unittest.TestCase):

@@ -414,10 +414,11 @@ fn out_of_range_values_name_the_key() {
 
 #[test]
 fn missing_keys_are_reported() {
-    // Required by the schema: toml names the field, at the enclosing table.
+    // Required by the model (a table vortex has none): named at the enclosing table.
     let (line, _, message) = config_error(&BASE.replace("gamma = 1.0\n", ""));
-    assert!(message.contains("missing field `gamma`"), "{message}");
+    assert!(message.starts_with("vortex[0]: missing `gamma`"), "{message}");
     assert_eq!(line, 9, "{message}");
+    // Required by the schema: toml names the field.
     let (_, _, message) = config_error(&BASE.replace("dt = 0.01\n", ""));
     assert!(message.contains("missing field `dt`"), "{message}");
     // Required by the model: core_radius for lamb-oseen, one of steps/t_end.

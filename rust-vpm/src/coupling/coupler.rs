@@ -397,7 +397,7 @@ mod tests {
         let text = include_str!("../../../cases/bvi-naca0012/constant/vpmProperties.toml");
         let cfg = CouplingConfig::from_toml_str(text, Path::new("vpmProperties.toml")).unwrap();
         assert_eq!(cfg.vortices.len(), 1);
-        let v = cfg.vortices[0];
+        let v = cfg.vortices[0].clone();
         assert_eq!(v.kind, VortexKind::Scully);
         let rc = v.core_radius.unwrap();
         let (h, sigma) = (cfg.particles.spacing, cfg.particles.sigma());

@@ -45,28 +45,40 @@ use std::f64::consts::PI;
 /// Relative size below which blob terms are skipped in the dip sums.
 const SUM_TOL: f64 = 1e-10;
 
-/// Azimuthal velocity u_θ(r) (m/s) of an analytic vortex (Lamb–Oseen, Scully); 0 for a
-/// point vortex, which has no resolved core.
+/// Azimuthal velocity u_θ(r) (m/s) of an analytic or tabulated vortex (Lamb–Oseen,
+/// Scully, table); 0 for a point vortex, which has no resolved core.
 pub fn u_theta(v: &VortexConfig, r: f64) -> f64 {
+    if let (VortexKind::Table, Some(p)) = (v.kind, &v.profile) {
+        return p.u_theta_at(r);
+    }
     let rc = v.core_radius.unwrap_or(0.0);
     let k = v.gamma / (2.0 * PI);
     match v.kind {
         VortexKind::LambOseen if r > 1e-12 * rc => k / r * -(-(r * r) / (rc * rc)).exp_m1(),
         VortexKind::LambOseen => k * r / (rc * rc),
         VortexKind::Scully => k * r / (r * r + rc * rc),
-        VortexKind::Point => 0.0,
+        VortexKind::Point | VortexKind::Table => 0.0,
+    }
+}
+
+/// The core's size (m): r_c, or a table's radius of its largest u_θ; None for a point.
+fn core_scale(v: &VortexConfig) -> Option<f64> {
+    match (v.kind, v.core_radius, &v.profile) {
+        (VortexKind::Point, _, _) => None,
+        (VortexKind::Table, _, Some(p)) => Some(p.core_scale()),
+        (_, rc, _) => rc,
     }
 }
 
 /// ĥ(r) = −∫_r^∞ u_θ²/r' dr' (J/kg) of the homentropic core (module notes): Simpson's
-/// rule in ln r' from r to 10³ r_c, and the potential vortex's −(Γ/2π)²/(2R²) beyond.
+/// rule in ln r' from r to 10³ r_c (a table's core scale for r_c, 10³ of it beyond its
+/// end), and the potential vortex's −(Γ/2π)²/(2R²) beyond.
 pub fn enthalpy_dip(v: &VortexConfig, r: f64) -> f64 {
-    let rc = match (v.kind, v.core_radius) {
-        (VortexKind::Point, _) | (_, None) => return 0.0,
-        (_, Some(rc)) => rc,
+    let Some(rc) = core_scale(v) else {
+        return 0.0;
     };
     let far = 1e3 * rc;
-    let k = v.gamma / (2.0 * PI);
+    let k = v.circulation() / (2.0 * PI);
     let tail = -k * k / (2.0 * far * far);
     // Below 1e-4 r_c the integrand u_θ² ≈ (Ωr)² adds less than 1e-8 of the dip.
     let (a, b) = ((r.max(1e-4 * rc)).ln(), far.ln());
@@ -85,7 +97,7 @@ pub fn enthalpy_dip(v: &VortexConfig, r: f64) -> f64 {
 
 /// ∇²ĥ = (1/r) d(u_θ²)/dr (1/s²) of the same core.
 pub fn enthalpy_dip_laplacian(v: &VortexConfig, r: f64) -> f64 {
-    let rc = v.core_radius.unwrap_or(0.0);
+    let rc = core_scale(v).unwrap_or(0.0);
     if rc <= 0.0 {
         return 0.0;
     }
@@ -237,14 +249,15 @@ mod tests {
     use crate::lagrangian::vortices::{seed_vortices, seeding_radius, Core};
 
     /// The particles of one vortex as a coupled solver seeds them: exact core and dip.
-    fn seed_with_dip(v: VortexConfig, h: f64, sigma: f64) -> Particles {
-        let mut p = seed_vortices(&[v], h, sigma, 0.0, Core::Exact).unwrap().particles;
-        seed_vortex_dips(&mut p, &[v], h, sigma, 0.0).unwrap();
+    fn seed_with_dip(v: &VortexConfig, h: f64, sigma: f64) -> Particles {
+        let v = std::slice::from_ref(v);
+        let mut p = seed_vortices(v, h, sigma, 0.0, Core::Exact).unwrap().particles;
+        seed_vortex_dips(&mut p, v, h, sigma, 0.0).unwrap();
         p
     }
 
     fn lamb_oseen(gamma: f64, rc: f64) -> VortexConfig {
-        VortexConfig { kind: VortexKind::LambOseen, x: 0.0, y: 0.0, gamma, core_radius: Some(rc), radius: None }
+        VortexConfig { kind: VortexKind::LambOseen, x: 0.0, y: 0.0, gamma, core_radius: Some(rc), radius: None, profile: None }
     }
 
     /// E1(x) by its series (x ≤ 1 here), for the closed form below.
@@ -282,7 +295,7 @@ mod tests {
     fn seeded_particles_carry_the_dip_inside_the_seeding_radius() {
         let (gamma, rc, h, sigma) = (52.11, 0.1, 0.02, 0.02);
         let v = lamb_oseen(gamma, rc);
-        let particles = seed_with_dip(v, h, sigma);
+        let particles = seed_with_dip(&v, h, sigma);
         let radius = seeding_radius(&v, 0.0);
         let edge = enthalpy_dip(&v, radius);
         let centre = enthalpy_dip(&v, 0.0) - edge;
@@ -308,7 +321,7 @@ mod tests {
         // A dip of core r_c = h carried along x: (F(x + h/2) − F(x − h/2))/h against ∂ĥ/∂x.
         let (gamma, rc, hp, sigma) = (52.11, 0.1, 0.02, 0.02);
         let v = lamb_oseen(gamma, rc);
-        let p = seed_with_dip(v, hp, sigma);
+        let p = seed_with_dip(&v, hp, sigma);
         let h = rc;
         let xs: Vec<f64> = (-6..=6).map(|i| i as f64 * 0.5 * h + 0.013).collect();
         let (mut err_face, mut err_point, mut norm) = (0.0f64, 0.0f64, 0.0f64);

@@ -154,7 +154,7 @@ mod tests {
     }
 
     fn lamb_oseen(rc: f64, h: f64) -> Particles {
-        let v = VortexConfig { kind: VortexKind::LambOseen, x: 0.0, y: 0.0, gamma: 0.5, core_radius: Some(rc), radius: None };
+        let v = VortexConfig { kind: VortexKind::LambOseen, x: 0.0, y: 0.0, gamma: 0.5, core_radius: Some(rc), radius: None, profile: None };
         seed_vortices(&[v], h, h, 0.0, Core::Exact).unwrap().particles
     }
 
@@ -251,11 +251,15 @@ mod tests {
             let pruned = prune(&mut nodes, cut);
             let after = moments(&nodes);
             prop_assert_eq!(nodes.len() + pruned.removed, n);
-            let scale = before[5] * 100.0 * f64::EPSILON * 1e3;
+            // Round-off of Σ |Γ| times the moment's weight |x|^k (the nodes lie within
+            // |x| ≤ 6√2 of the origin: a moment of Γ|x|² rounds at 72× that of Γ)
+            let unit = before[5] * 100.0 * f64::EPSILON * 1e3;
+            let r_max = 6.0 * std::f64::consts::SQRT_2;
+            let scale = [unit, unit, unit * r_max, unit * r_max, unit * r_max * r_max];
             // The impulses (moments 2-4) whenever no node went whole to the nearest
             let kept_moments = if pruned.to_nearest == 0 { 5 } else { 2 };
             for k in 0..kept_moments {
-                prop_assert!((after[k] - before[k]).abs() <= scale, "moment {}: {} -> {}", k, before[k], after[k]);
+                prop_assert!((after[k] - before[k]).abs() <= scale[k], "moment {}: {} -> {}", k, before[k], after[k]);
             }
         }
     }

@@ -279,7 +279,7 @@ mod tests {
     fn remeshing_keeps_a_spinning_core_accurate() {
         let (gamma, rc, nu, h) = (0.5, 0.1, 1e-4, 0.02);
         let v =
-            VortexConfig { kind: VortexKind::LambOseen, x: 0.0, y: 0.0, gamma, core_radius: Some(rc), radius: None };
+            VortexConfig { kind: VortexKind::LambOseen, x: 0.0, y: 0.0, gamma, core_radius: Some(rc), radius: None, profile: None };
         let (dt, steps) = (1.0 / 30.0, 150);
         let t_end = dt * steps as f64;
         let p0 = seed_vortices(&[v], h, h, 4.0 * nu * t_end, Core::Exact).unwrap().particles;

@@ -191,7 +191,7 @@ fn scene_stepper(cfg: &SceneConfig, nu: f64) -> Result<Stepper> {
 /// its centre of vorticity only if that exists and the two are apart.
 fn pair_tracker(cfg: &SceneConfig, particles: &Particles, labels: &[usize]) -> Option<(PairTracker, f64)> {
     let is_pair = cfg.vortices.len() == 2
-        && cfg.vortices[0].gamma + cfg.vortices[1].gamma != 0.0
+        && cfg.vortices[0].circulation() + cfg.vortices[1].circulation() != 0.0
         && (cfg.vortices[0].x, cfg.vortices[0].y) != (cfg.vortices[1].x, cfg.vortices[1].y);
     is_pair.then(|| (PairTracker::new(particles, labels), PairTracker::line(particles, labels).1))
 }
@@ -238,7 +238,7 @@ fn scene_accuracy(
 ) -> Result<Option<Accuracy>> {
     Ok(if let Some((tr, separation_start)) = pair {
         let separation_start = *separation_start;
-        let (g1, g2) = (cfg.vortices[0].gamma, cfg.vortices[1].gamma);
+        let (g1, g2) = (cfg.vortices[0].circulation(), cfg.vortices[1].circulation());
         let omega = (g1 + g2) / (2.0 * PI * separation_start * separation_start);
         Some(Accuracy::Pair {
             separation_start,
