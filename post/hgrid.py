@@ -22,6 +22,8 @@ airfoil surface spacing is the same on every mesh (LE 0.004, mid-chord 0.02, TE 
 wall-normal 0.004); far cells grow to 0.5.
 
   coarse: BAND 0.1 (2 r_c) below and above the chord line (symmetric about y = 0);
+  medium: BAND 0.05 (r_c): stock's point between coarse and fine on its error-against-run-
+          time curve;
   coarseup: as coarse from x = -0.4 on; upstream of it the band's columns grow along -x
           to 0.3 (6 r_c) at x = -5.6, where the vortex starts: the vortex crosses 5 c of
           coarse cells before it meets the airfoil, whose surroundings are as on coarse;
@@ -61,10 +63,10 @@ SFAR = 0.5        # far-field cell size
 
 
 def bvi(kind):
-    """The BVI grid of a mesh kind: coarse, coarseup, fine, test."""
+    """The BVI grid of a mesh kind: coarse, medium, coarseup, fine, test."""
     sle, smid, ste, sw = 0.004, 0.02, 0.006, 0.004
     # band size below, above the chord line (and, coarseup, upstream at x = -5.6)
-    below, above, *up = {"coarse": (0.1, 0.1), "coarseup": (0.1, 0.1, 0.3),
+    below, above, *up = {"coarse": (0.1, 0.1), "medium": (0.05, 0.05), "coarseup": (0.1, 0.1, 0.3),
                          "fine": (0.0125, 0.0125), "test": (0.2, 0.2)}[kind]
     up = up[0] if up else below
     band = below
@@ -102,7 +104,7 @@ def naca0021(kind):
               (f * above, f * above), (f * above, SFAR)])
 
 
-SCENES = {"bvi": (bvi, ("coarse", "coarseup", "fine", "test")),
+SCENES = {"bvi": (bvi, ("coarse", "medium", "coarseup", "fine", "test")),
           "naca0021": (naca0021, ("coarse", "fine", "test"))}
 
 

@@ -421,8 +421,8 @@ mod tests {
             }
         }
         println!("{} particles, h = {h}, sigma = {sigma}: max |u_theta - exact| = {worst:.4} of the peak", p.len());
-        // With the core deblurred (Core::Exact): 0.35% at the case's 0.24 r_c spacing; the
-        // blurred core was 4.9% off there (1.3% at 0.12 r_c, the earlier spacing)
+        // With the core seeded exactly (Core::Exact, Eq. 32): 0.45% at the case's 0.48 r_c
+        // spacing (the first-order deblur gave 0.35% at 0.24 r_c, the blurred core 4.9%)
         assert!(worst <= 0.01, "Scully particle velocity off by {worst:.4} of the peak (> 1%)");
     }
 }
