@@ -331,6 +331,11 @@ mod tests {
                 .unwrap();
         let e = Coupler::new(cfg, 0.0, 0.0, true).unwrap_err().to_string();
         assert!(e.contains("needs σ < r_c/√2"), "{e}");
+        // A tabulated core whose radii go back: the file's line of the profile, the entry
+        let table = "[particles]\nspacing = 0.03\noverlap = 1.0\n[[vortex]]\nkind = \"table\"\nx = 0.0\ny = 0.0\n\
+                     [vortex.profile]\nr = [0.0, 0.1, 0.3, 0.2, 0.6]\nu_theta = [0.0, 0.5, 0.3, 0.4, 0.13]\n";
+        let e = CouplingConfig::from_toml_str(table, Path::new("p.toml")).unwrap_err().to_string();
+        assert!(e.starts_with("p.toml:8:") && e.contains("r[3] = 0.2 after r[2] = 0.3"), "{e}");
     }
 
     /// A core turning ~8 rad in one CFD step (Γ 15, r_c 0.1, Δt 1/30, the convected-vortex
