@@ -24,8 +24,8 @@ U = 272.25
 TITLE = "Blade-vortex interaction, NACA 0012, M 0.8"
 DESCRIPTION = ("A Scully vortex (Γ/(U∞c) = −0.2, r_c = 0.05c) carried at M∞ = 0.8 from 5c "
                "upstream, 0.26c below the chord line, past a NACA 0012 at zero incidence "
-               "(Euler; `--rans`: Re 3.6e6, Spalart–Allmaras). Stock rhoPimpleFoam on a coarse "
-               "and a fine H-grid (refined along the vortex path) against vpmRhoPimpleFoam, the "
+               "(Euler; `--rans`: Re 3.6e6, Spalart–Allmaras). Stock rhoPimpleFoam on a coarse, "
+               "a medium and a fine H-grid (refined along the vortex path) against vpmRhoPimpleFoam, the "
                "vortex on particles, on the coarse one at stock's time step and at half of it. Lift error against stock fine for the "
                "vortex between 2c upstream and 2c downstream of the leading edge "
                "(`cases/bvi-naca0012/README.md`).")
