@@ -8,7 +8,7 @@
 //! is represented as a Lamb–Oseen vortex of core r_eff with r_eff² = r_c² + 2σ² ([`Core`]).
 //! Heat diffusion then adds 4νt, so the exact particle field at time t is Lamb–Oseen with
 //! s² = r_c² + 2σ² + 4νt, which is what a scene's report compares against. Coupled solvers
-//! take the cores exactly instead ([`Core::Exact`]; for a tabulated core by Eq. 32,
+//! take the cores exactly instead ([`Core::Exact`]; Scully and tabulated cores by Eq. 32,
 //! [`crate::lagrangian::deblur`]).
 
 use crate::config::{fail, finite, positive, Check, Seg::Index, Seg::Key};
