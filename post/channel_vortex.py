@@ -38,7 +38,9 @@ def load(case):
     """Scene parameters: nu from constant/transportProperties (0 for an inviscid
     compressible case with constant/thermophysicalProperties), the vortex and the
     free stream from constant/vpmProperties.toml, else the defaults (which are the
-    values in those files)."""
+    values in those files). A kind = "table" vortex is accepted only when it tabulates
+    the defaults' Lamb-Oseen core (check_lamb_oseen_table): the exact solution here
+    is Lamb-Oseen's."""
     p = dict(DEFAULTS)
     tp = os.path.join(case, "constant", "transportProperties")
     thermo = os.path.join(case, "constant", "thermophysicalProperties")
