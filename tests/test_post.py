@@ -20,7 +20,7 @@ import unittest
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import ofcase  # noqa: E402
 
-from post import foam, hgrid, particles  # noqa: E402
+from post import channel_vortex, foam, hgrid, particles  # noqa: E402
 
 HEADER = """FoamFile
 {
@@ -142,6 +142,26 @@ class HGrid(unittest.TestCase):
         text, n = hgrid.block_mesh_dict(hgrid.naca0021("test"))
         self.assertEqual(n, 9936)   # the seeding scene's test mesh
         self.assertIn("top { type symmetryPlane;", text)
+        # the medium BVI mesh between coarse and fine
+        _, n = hgrid.block_mesh_dict(hgrid.bvi("medium"))
+        self.assertEqual(n, 25116)
+
+
+class ChannelVortexTable(unittest.TestCase):
+    """The channel scenes' exact solution is Lamb-Oseen's: a tabulated core passes only when
+    it is the scene's core."""
+
+    def test_only_the_scenes_own_core_passes(self):
+        gamma, rc = 0.5, 0.1
+        r = [0.01 * k for k in range(41)]
+        u = [0.0 if x == 0 else gamma / (2 * math.pi * x) * -math.expm1(-x * x / rc ** 2) for x in r]
+        channel_vortex.check_lamb_oseen_table("p.toml", {"r": r, "u_theta": u}, gamma, rc)
+        wider = [0.0 if x == 0 else gamma / (2 * math.pi * x) * -math.expm1(-x * x / 0.12 ** 2) for x in r]
+        with self.assertRaises(SystemExit) as e:
+            channel_vortex.check_lamb_oseen_table("p.toml", {"r": r, "u_theta": wider}, gamma, rc)
+        self.assertIn("p.toml: the tabulated u_theta at r = 0.01", str(e.exception))
+        with self.assertRaises(SystemExit):
+            channel_vortex.check_lamb_oseen_table("p.toml", {"r": r}, gamma, rc)
 
 
 if __name__ == "__main__":

@@ -291,6 +291,35 @@ mod tests {
         assert!((enthalpy_dip(&v, 2.0) / (-k2 / 8.0) - 1.0).abs() < 1e-9);
     }
 
+    /// A tabulated Lamb–Oseen core (41 radii to 4 r_c, as `[vortex.profile]` in a file) has
+    /// the analytic core's dip, velocity and dip Laplacian: the table's spline is used
+    /// wherever u_θ is.
+    #[test]
+    fn a_tabulated_core_has_the_analytic_cores_dip() {
+        let (gamma, rc) = (52.11, 0.1);
+        let lo = lamb_oseen(gamma, rc);
+        let r: Vec<f64> = (0..=40).map(|k| 0.4 * k as f64 / 40.0).collect();
+        let u: Vec<String> = r.iter().map(|&x| format!("{:e}", u_theta(&lo, x))).collect();
+        let rs: Vec<String> = r.iter().map(|x| format!("{x:e}")).collect();
+        let text = format!("r = [{}]\nu_theta = [{}]\n", rs.join(", "), u.join(", "));
+        let table = VortexConfig {
+            kind: VortexKind::Table,
+            x: 0.0,
+            y: 0.0,
+            gamma: f64::NAN,
+            core_radius: None,
+            radius: None,
+            profile: Some(toml::from_str(&text).unwrap()),
+        };
+        let h0 = enthalpy_dip(&lo, 0.0);
+        for x in [0.0, 0.03, 0.1, 0.2, 0.35, 1.0] {
+            let (a, b) = (enthalpy_dip(&table, x), enthalpy_dip(&lo, x));
+            assert!((a - b).abs() < 1e-4 * h0.abs(), "r {x}: dip {a} against {b}");
+        }
+        let lap0 = enthalpy_dip_laplacian(&lo, 0.05);
+        assert!((enthalpy_dip_laplacian(&table, 0.05) / lap0 - 1.0).abs() < 2e-3);
+    }
+
     #[test]
     fn seeded_particles_carry_the_dip_inside_the_seeding_radius() {
         let (gamma, rc, h, sigma) = (52.11, 0.1, 0.02, 0.02);
