@@ -23,7 +23,9 @@ other's, not removed). Every rank holds the whole particle set; the checks:
 - an Allrun with `--np 2` whose particles all lie in one rank's cells gives the serial
   figures; the short BVI and NACA 0021 Allruns with `--np 2` are as near their `--np 1`
   runs as stock's (lift, fields, the seeding's counts);
-- a seeding line whose cells lie on both ranks seeds what the serial run seeds.
+- a seeding line whose cells lie on both ranks seeds what the serial run seeds;
+- with the linear solvers converged to round-off and direct sums for û, parallel is
+  serial to the digits written (both solvers).
 """
 
 import csv
@@ -173,6 +175,61 @@ class ParallelAgainstSerial(ParticleChecks, unittest.TestCase):
     def test_rho_pimple_compressible_vortex(self):
         self.check_scene(COMPRESSIBLE, ["--distance", "0.5"], "vpmRhoPimpleFoam",
                          "rhoPimpleFoam", ["U", "p", "T", "rho"])
+
+
+def converged_solvers(case):
+    """Every linear solver of system/fvSolution to round-off: tolerance 1e-15, relTol 0
+    (the scenes' own tolerances leave differences of 1e-7 to 1e-5 between decompositions)."""
+    path = os.path.join(case, "system", "fvSolution")
+    with open(path) as f:
+        text = f.read()
+    text = re.sub(r"^(\s*)tolerance\s+[^;\n]+;", r"\1tolerance 1e-15; maxIter 2000;", text,
+                  flags=re.M)
+    text = re.sub(r"^(\s*)relTol\s+[^;\n]+;", r"\1relTol 0;", text, flags=re.M)
+    with open(path, "w") as f:
+        f.write(text)
+
+
+class ExactInParallel(unittest.TestCase):
+    """Parallel equals serial once the linear solvers converge to round-off and û is summed
+    directly ([fmm] method = "direct"): the coupling's own parallel work (the particles'
+    ũ from the rank holding them, the processor faces' sources, the sums of the invariants)
+    adds nothing, so what ParallelAgainstSerial measures at the scenes' tolerances is the
+    linear solvers' round-off, which the particles carry along (docs/coupling.md, "Parallel
+    runs"). With the FMM instead of direct sums the parallel run differs by ~1e-6 of the
+    largest |U|: each rank builds its tree over its own targets."""
+
+    def check_exact(self, scene, allrun_args, app, fields):
+        with ofcase.workdir(f"parallel-exact-{os.path.basename(scene)}") as tmp:
+            case = ofcase.copy_case(scene, os.path.join(tmp, "case"))
+            converged_solvers(case)
+            toml = os.path.join(case, "constant", "vpmProperties.toml")
+            with open(toml) as f:
+                text = f.read()
+            self.assertIn("[fmm]\n", text)
+            with open(toml, "w") as f:
+                f.write(text.replace("[fmm]\n", '[fmm]\nmethod = "direct"\n', 1))
+            ofcase.run(case, "./Allrun", "--only", "vpm-h0.1", *allrun_args, "--no-analyse",
+                       log="Allrun", timeout=TIMEOUT)
+            serial = os.path.join(case, "runs", "vpm-h0.1")
+            end = last_time(serial)
+            par = decomposed_copy(serial, os.path.join(tmp, "vpm-h0.1-par"))
+            log = run_parallel(par, app)
+            self.assertIn("(Direct)", log)
+            ofcase.run(par, "reconstructPar", timeout=TIMEOUT)
+            for field in fields:
+                d, ref = max_difference(par, serial, end, field)
+                print(f"\n  {os.path.basename(scene)} {field}, t = {end}: max |parallel - serial| "
+                      f"{d:.2e} of max {ref:.3g} (converged solvers, direct sums)")
+                # 10 significant digits written: 1e-9 of the largest value is the last one
+                self.assertLessEqual(d, 1e-8 * ref, field)
+
+    def test_piso_convected_vortex(self):
+        self.check_exact(CONVECTED, ["--end-time", "0.5"], "vpmPisoFoam", ["U", "Utilde", "p"])
+
+    def test_rho_pimple_compressible_vortex(self):
+        self.check_exact(COMPRESSIBLE, ["--distance", "0.5"], "vpmRhoPimpleFoam",
+                         ["U", "Utilde", "p", "T", "rho"])
 
 
 BVI = os.path.join(REPO, "cases", "bvi-naca0012")
