@@ -31,6 +31,7 @@ void Foam::particleEnthalpyDip::clear()
     faceDip_.clear();
     patchFaceDip_.clear();
     kept_.clear();
+    keptCells_.clear();
     ++revision_;
 }
 
@@ -60,6 +61,34 @@ void Foam::particleEnthalpyDip::keep
     keptValue& k = kept_[name];
     k.from = from;
     k.value.reset(new surfaceScalarField(value));
+}
+
+
+const Foam::volScalarField* Foam::particleEnthalpyDip::keptCells
+(
+    const word& name,
+    const labelList& from
+) const
+{
+    const auto it = keptCells_.find(name);
+    if (it == keptCells_.end() || !it->second.value.valid() || it->second.from != from)
+    {
+        return nullptr;
+    }
+    return &it->second.value();
+}
+
+
+void Foam::particleEnthalpyDip::keepCells
+(
+    const word& name,
+    const labelList& from,
+    const volScalarField& value
+) const
+{
+    keptCellValue& k = keptCells_[name];
+    k.from = from;
+    k.value.reset(new volScalarField(value));
 }
 
 

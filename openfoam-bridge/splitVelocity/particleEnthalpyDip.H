@@ -67,6 +67,14 @@ class particleEnthalpyDip
         };
         mutable std::map<std::string, keptValue> kept_;
 
+        //- vpmDip's cell fields (the dip it froze for the step), likewise
+        struct keptCellValue
+        {
+            labelList from;
+            autoPtr<volScalarField> value;
+        };
+        mutable std::map<std::string, keptCellValue> keptCells_;
+
 
     // Private Member Functions
 
@@ -129,6 +137,15 @@ public:
             const word& name,
             const labelList& from,
             const surfaceScalarField& value
+        ) const;
+
+        //- The same for cell fields
+        const volScalarField* keptCells(const word& name, const labelList& from) const;
+        void keepCells
+        (
+            const word& name,
+            const labelList& from,
+            const volScalarField& value
         ) const;
 };
 

@@ -33,13 +33,20 @@ Description
     particles only) it is the named scheme, value for value.
 
     A compressible step interpolates rho a dozen times (pEqn, the hat mass flux, the
-    face force, phi~), mostly with nothing changed in between, and each call costs two
-    corrections of the named scheme: the weights and the correction are kept (by
-    particleEnthalpyDip, as OpenFOAM makes a new scheme object at every call) and given
-    again while the field, the thermodynamic fields the factor reads (psi and T; p too
-    for e: their event numbers, OpenFOAM's count of each change), the flux of a
-    flux-dependent scheme, the particles' dip and the time are those they were
-    computed from.
+    face force, phi~), and each call would cost two corrections of the named scheme,
+    of the dip and of the rest. The factor f is therefore taken once per time step, at
+    the step's first interpolation (after the particles have moved, from the fields
+    the previous step ended with): phi^ = f h^, its face values and the named scheme's
+    correction of it (a flux-dependent scheme's with the flux of that call) are then
+    fixed for the step, and only the rest's correction follows the field, as stock
+    pays. That changes what the dip takes by f's change over one step (rho and T by a
+    fraction of a per cent), which the rest absorbs, and off the lattice the dip's
+    upwind side where the flux changes sign within the step, where the flux is
+    nearly zero; the face value stays one per face, so the scheme stays conservative. The weights and the correction are also
+    kept (by particleEnthalpyDip, as OpenFOAM makes a new scheme object at every
+    call) and given again while the field, the flux of a flux-dependent scheme, the
+    particles' dip and the time are those they were computed from (their event
+    numbers, OpenFOAM's count of each change).
 
 SourceFiles
     vpmDip.C
@@ -135,25 +142,89 @@ class vpmDip
         );
     }
 
-    //- What a kept value was computed from (class notes): the event numbers of
-    //  the field, of the thermodynamic fields its factor reads and of the flux,
-    //  the particles' dip and the time
+    //- What a kept value was computed from (class notes): the event number of the
+    //  field and of the flux, the particles' dip and the time
     labelList from(const volScalarField& vf, const particleEnthalpyDip& hHat) const
     {
-        labelList in(7, label(-1));
+        labelList in(4, label(-1));
         in[0] = vf.eventNo();
         in[1] = hHat.revision();
         in[2] = mesh().time().timeIndex();
-        const fluidThermo* thermo =
-            mesh().findObject<fluidThermo>(basicThermo::dictName);
-        if (thermo && field_ != "h")
-        {
-            in[3] = thermo->psi().eventNo();
-            in[4] = thermo->T().eventNo();
-            in[5] = field_ == "e" ? thermo->p().eventNo() : label(-1);
-        }
-        in[6] = faceFlux_ ? faceFlux_->eventNo() : label(-1);
+        in[3] = faceFlux_ ? faceFlux_->eventNo() : label(-1);
         return in;
+    }
+
+    //- What the step's frozen dip was computed from: the particles' dip and the time
+    labelList step(const particleEnthalpyDip& hHat) const
+    {
+        labelList in(2);
+        in[0] = hHat.revision();
+        in[1] = mesh().time().timeIndex();
+        return in;
+    }
+
+    //- phi^ = f h^ at the cells, with the factor f of the step's first call (class
+    //  notes); its face values f_f h^_f on the lattice faces are kept beside it
+    const volScalarField& dipCells
+    (
+        const volScalarField& vf,
+        const particleEnthalpyDip& hHat
+    ) const
+    {
+        const labelList in(step(hHat));
+        const word name(keptName("dip", vf));
+        const volScalarField* kept = hHat.keptCells(name, in);
+        bool everywhere = kept != nullptr;
+        if (Pstream::parRun())
+        {
+            reduce(everywhere, andOp<bool>());
+        }
+        if (everywhere)
+        {
+            return *kept;
+        }
+        const tmp<volScalarField> f(factor(vf));
+        hHat.keepCells(name, in, volScalarField("dip", f()*hHat.cells()));
+
+        // The particles' face values, internal and processor faces (zero off the lattice)
+        surfaceScalarField onFaces
+        (
+            "vpmDipFaces",
+            surfaceInterpolationScheme<scalar>::interpolate(f(), mesh().weights())
+        );
+        onFaces.primitiveFieldRef() *= hHat.faces();
+        const List<boolList>& patchUniform = hHat.patchLatticeFaces();
+        const List<scalarField>& patchHFace = hHat.patchFaces();
+        forAll(onFaces.boundaryField(), patchi)
+        {
+            fvsPatchScalarField& fp = onFaces.boundaryFieldRef()[patchi];
+            const boolList& on = patchUniform[patchi];
+            forAll(fp, i)
+            {
+                fp[i] = fp.coupled() && i < on.size() && on[i] ? fp[i]*patchHFace[patchi][i] : 0;
+            }
+        }
+        hHat.keep(keptName("dipFaces", vf), in, onFaces);
+        return *hHat.keptCells(name, in);
+    }
+
+    //- The named scheme's correction of the step's dip (a flux-dependent scheme: with
+    //  the flux of the step's first call; class notes)
+    const surfaceScalarField& dipCorrection
+    (
+        const volScalarField& vf,
+        const particleEnthalpyDip& hHat,
+        const volScalarField& dip
+    ) const
+    {
+        const labelList in(step(hHat));
+        const word name(keptName("dipCorrection", vf));
+        if (const surfaceScalarField* c = keptEverywhere(hHat, name, in))
+        {
+            return *c;
+        }
+        hHat.keep(name, in, rest_().correction(dip)());
+        return *hHat.kept(name, in);
     }
 
     //- The name a value is kept under
@@ -231,7 +302,7 @@ public:
         }
         tmp<surfaceScalarField> w
         (
-            rest_().weights(volScalarField("rest", vf - factor(vf)*hHat->cells()))
+            rest_().weights(volScalarField("rest", vf - dipCells(vf, *hHat)))
         );
         hHat->keep(name, in, w());
         return w;
@@ -271,8 +342,15 @@ public:
     {
         addProfiling(vpmDip, "vpmDip::evaluateCorrection." + field_);
         const particleEnthalpyDip* hHat = &dipSource;
-        const tmp<volScalarField> f(factor(vf));
-        const volScalarField dip("dip", f()*hHat->cells());
+        const volScalarField& dip = dipCells(vf, *hHat);
+        const surfaceScalarField* keptFaces = hHat->kept(keptName("dipFaces", vf), step(*hHat));
+        if (!keptFaces)
+        {
+            FatalErrorInFunction
+                << "vpmDip " << field_ << ": the dip's face values of this step are missing"
+                << abort(FatalError);
+        }
+        const surfaceScalarField& dipFaces = *keptFaces;
         const volScalarField rest("rest", vf - dip);
         const tmp<surfaceScalarField> w(rest_().weights(rest));
         tmp<surfaceScalarField> tcorr
@@ -284,18 +362,10 @@ public:
             )
         );
         surfaceScalarField& corr = tcorr.ref();
-        const scalarField& hFace = hHat->faces();
-        const surfaceScalarField fFace
-        (
-            surfaceInterpolationScheme<scalar>::interpolate(f(), mesh().weights())
-        );
         // Off the uniform lattice the dip's face value is the named scheme's
         const boolList& uniform = hHat->latticeFaces();
-        tmp<surfaceScalarField> dipCorr;
-        if (rest_().corrected())
-        {
-            dipCorr = rest_().correction(dip);
-        }
+        const surfaceScalarField* dipCorr =
+            rest_().corrected() ? &dipCorrection(vf, *hHat, dip) : nullptr;
         // Said once per field: how much of the mesh takes the particles' face values
         static wordHashSet reported;
         if (!reported.found(field_))
@@ -317,17 +387,16 @@ public:
         {
             if (uniform[facei])
             {
-                c[facei] += fFace[facei]*hFace[facei];
+                c[facei] += dipFaces[facei];
             }
             else
             {
-                c[facei] = dipCorr.valid() ? dipCorr()[facei] : 0;
+                c[facei] = dipCorr ? (*dipCorr)[facei] : 0;
             }
         }
         // Boundary faces: the rest's value plus the dip there, i.e. the field's own.
         // Processor faces are internal faces of the whole mesh: as those above
         const List<boolList>& patchUniform = hHat->patchLatticeFaces();
-        const List<scalarField>& patchHFace = hHat->patchFaces();
         forAll(corr.boundaryField(), patchi)
         {
             fvsPatchScalarField& cp = corr.boundaryFieldRef()[patchi];
@@ -337,16 +406,16 @@ public:
                 continue;
             }
             const boolList& on = patchUniform[patchi];
-            const scalarField fp(fFace.boundaryField()[patchi]);
+            const scalarField& dp = dipFaces.boundaryField()[patchi];
             forAll(cp, i)
             {
                 if (i < on.size() && on[i])
                 {
-                    cp[i] += fp[i]*patchHFace[patchi][i];
+                    cp[i] += dp[i];
                 }
                 else
                 {
-                    cp[i] = dipCorr.valid() ? dipCorr().boundaryField()[patchi][i] : 0;
+                    cp[i] = dipCorr ? dipCorr->boundaryField()[patchi][i] : 0;
                 }
             }
         }
