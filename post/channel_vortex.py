@@ -24,6 +24,7 @@ truncated sum of the images, kept to check this (see setupFields --check).
 import cmath
 import math
 import os
+import re
 import tomllib
 
 from . import foam

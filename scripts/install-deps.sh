@@ -4,7 +4,7 @@
 #   rust    the Rust toolchain (cargo, rustc >= 1.88) and a C compiler
 #   python  python3 with venv and pip (for the benchmark's peer and post-processing)
 #   post    the project's Python environment <repo>/.venv (foamlib, matplotlib, pyvista,
-#           meshio, from PyPI) and Debian's Mesa EGL for pyvista's off-screen rendering
+#           meshio and gmsh's Python module, for the unstructured test meshes, from PyPI) and Debian's Mesa EGL for pyvista's off-screen rendering
 #           without an X display; the cases' scripts (setupFields, analyse, mesh/makeMesh:
 #           cases/RunFunctions), the report (scripts/report.py) and the tests (tests/run.sh)
 #           run in it
@@ -66,10 +66,11 @@ if [ $want_post -eq 1 ]; then
   [ -x "$venv/bin/python" ] || { echo "install-deps: creating $venv"; python3 -m venv "$venv"; }
   # foamlib reads and writes the OpenFOAM files (post/foam.py); 1.8 and later need
   # Python >= 3.12, Debian 12 has 3.11
-  if ! "$venv/bin/python" -c "import foamlib, matplotlib, pyvista, meshio" 2>/dev/null; then
-    echo "install-deps: installing foamlib, matplotlib, pyvista, meshio into $venv"
+  if ! "$venv/bin/python" -c "import foamlib, matplotlib, pyvista, meshio, gmsh" 2>/dev/null; then
+    echo "install-deps: installing foamlib, matplotlib, pyvista, meshio, gmsh into $venv"
     "$venv/bin/pip" install --quiet --disable-pip-version-check \
-      "foamlib>=1.7.10,<1.8" "matplotlib>=3.7,<4" "pyvista>=0.49,<0.50" "meshio>=5.3,<6"
+      "foamlib>=1.7.10,<1.8" "matplotlib>=3.7,<4" "pyvista>=0.49,<0.50" "meshio>=5.3,<6" \
+      "gmsh>=4.11,<5"
     gl_missing+=(check)
   fi
   if [ ${#gl_missing[@]} -gt 0 ]; then

@@ -44,6 +44,7 @@ SourceFiles
 #include "particleSampler.H"
 #include "faceFits.H"
 #include "particleEnthalpyDip.H"
+#include "faceFluxPoints.H"
 #include "splitBoundaryConditions.H"
 #include "blowUpCheck.H"
 #include "faceSegments.H"
@@ -106,10 +107,11 @@ class splitVelocity
         autoPtr<faceFits> fits_;
         autoPtr<particleSampler> sampler_;
         autoPtr<particleEnthalpyDip> dip_;
+        autoPtr<faceFluxPoints> faceFlux_;
         blowUpCheck health_;
         autoPtr<splitVelocityRegistryEntry> registryEntry_;
 
-        //- Library point sets: cell and face centres; compressible, cell
+        //- Library point sets: cell centres and the faces' points; compressible, cell
         //  centres with the gradient
         size_t centreSet_;
         size_t cellSet_;

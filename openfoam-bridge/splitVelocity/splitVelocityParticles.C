@@ -19,14 +19,11 @@ void Foam::splitVelocity::createPointSets()
 {
     std::vector<double> x, y;
 
-    // Cell centres, then face centres: internal, then each patch in order (one set, so
-    // one FMM tree)
+    // Cell centres, then each face's points (faceFluxPoints): internal faces, then
+    // each patch's in order (one set, so one FMM tree)
+    faceFlux_.reset(new faceFluxPoints(mesh_, *dip_));
     pointField centres(mesh_.C().primitiveField());
-    centres.append(mesh_.Cf().primitiveField());
-    forAll(mesh_.boundary(), patchi)
-    {
-        centres.append(mesh_.Cf().boundaryField()[patchi]);
-    }
+    centres.append(faceFlux_->points());
     xy(centres, x, y);
     centreSet_ = call
     (
@@ -56,16 +53,14 @@ void Foam::splitVelocity::evaluate(scalar t, bool withSource)
 
     clockTime clock;
 
-    // u^ at cell centres, then at face centres (phi^ and the boundary values of u^)
+    // u^ at cell centres, then on the faces (phi^ and the boundary values of u^)
     call("cell and face centres", [&]{ solver().point_set_update(centreSet_, t); });
-    label nPoints = mesh_.nCells() + mesh_.nInternalFaces();
-    forAll(mesh_.boundary(), patchi)
-    {
-        // Empty patches have no face values
-        nPoints += mesh_.Cf().boundaryField()[patchi].size();
-    }
+    const label nPoints = mesh_.nCells() + faceFlux_->points().size();
     std::vector<double> u(nPoints), v(nPoints);
     call("u^", [&]{ solver().point_set_velocity(centreSet_, output(u), output(v)); });
+    // Each face's mean u^ (its centre's, or its Gauss points' mean), face by face
+    // from nCells on
+    faceFlux_->average(u, v, mesh_.nCells());
     phaseTime_[1] = clock.timeIncrement();
     forAll(Uhat, celli)
     {
