@@ -4,7 +4,8 @@
 
 writes CASE/constant/polyMesh: the convected vortex's domain [-2, 8] x [-2, 2], one cell
 thick (z in [-0.05, 0.05]), meshed in x-y by gmsh's frontal-Delaunay triangles (`tri`) or
-its frontal-Delaunay quads (`quad`, quad-dominant: a few triangles remain), extruded by
+its frontal-Delaunay triangles recombined into quads by Blossom (`quad`, quad-dominant:
+irregular quads, a few triangles may remain), extruded by
 one layer, converted by gmshToFoam, with the scene's patches: inlet (x = -2), outlet
 (x = 8), top and bottom (symmetryPlane), frontAndBack (empty). The blockMesh grid of
 spacing h has 40/h^2 cells; a triangle mesh of element size s has about 80/s^2
@@ -51,8 +52,11 @@ def write_msh(path, size, kind="tri"):
         gmsh.model.addPhysicalGroup(2, [surface, out[0][1]], name="frontAndBack")
         for name, (_, tag) in zip(SIDES, out[2:]):
             gmsh.model.addPhysicalGroup(2, [tag], name=name)
-        # frontal-Delaunay (6) for triangles, frontal-Delaunay for quads (8) to recombine
-        gmsh.option.setNumber("Mesh.Algorithm", 6 if kind == "tri" else 8)
+        # frontal-Delaunay triangles (6), for quads recombined by Blossom (1): irregular
+        # quads (gmsh's "frontal-Delaunay for quads", 8, gives a near-uniform grid on a
+        # rectangle, which would test nothing the blockMesh grid does not)
+        gmsh.option.setNumber("Mesh.Algorithm", 6)
+        gmsh.option.setNumber("Mesh.RecombinationAlgorithm", 1)
         gmsh.model.mesh.generate(3)
         gmsh.option.setNumber("Mesh.MshFileVersion", 2.2)
         gmsh.write(path)

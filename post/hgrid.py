@@ -7,7 +7,9 @@ scenes' parameters: cases/bvi-naca0012 (NACA 0012, `bvi`) and cases/naca0021-see
 Why an H-grid and not gmsh: the particles' face force (docs/coupling.md) on the triangles
 and irregular quads of a gmsh mesh near the vortex gave a spurious source of ~1e7 m/s^2
 (cases/bvi-naca0012/README.md, "What was found"); on smooth structured cells it is at the
-level of the uniform-mesh case.
+level of the uniform-mesh case. (Since 2026-12-25 the particles' face flux off a uniform
+lattice takes three Gauss points, which fixed the convected vortex on gmsh triangles,
+cases/mesh-robustness; the airfoil scenes were not tried on gmsh meshes again.)
 
 Blocks: 8 columns between the 9 x-stations and 6 rows between the 7 y-stations of a
 scene; row 3 is the chord line, the airfoil between x = 0 and x = 1 (stations 3 to 5, the

@@ -162,5 +162,33 @@ class ConvectedVortexOnTriangles(unittest.TestCase):
             self.assertLess(row["wtilde"], 0.01)
 
 
+class MeshRobustnessScene(unittest.TestCase):
+    def test_allrun_runs_every_mesh(self):
+        """cases/mesh-robustness/Allrun, short: every mesh made, both solvers run, the
+        analysis written (the scene's figures are from its full run, results.csv)."""
+        scene = os.path.join(REPO, "cases", "mesh-robustness")
+        with ofcase.workdir("mesh-robustness") as tmp:
+            case = ofcase.copy_case(scene, os.path.join(tmp, "case"))
+            for f in ("results.md", "results.csv", "report.csv", "runs.csv"):
+                if os.path.exists(os.path.join(case, f)):
+                    os.remove(os.path.join(case, f))
+            args = []
+            for v in ("stock-tri", "vpm-tri", "vpm-quad", "vpm-graded"):
+                args += ["--only", v]
+            ofcase.run(case, "./Allrun", *args, "--end-time", "0.2", log="Allrun", timeout=600)
+            with open(os.path.join(case, "results.csv")) as f:
+                rows = f.read().splitlines()[1:]
+            variants = {r.split(",")[0] for r in rows}
+            self.assertEqual(variants, {"stock-tri", "vpm-tri", "vpm-quad", "vpm-graded"})
+            counts = {}
+            for v in ("vpm-tri", "vpm-quad", "vpm-graded"):
+                counts[v] = gauss_faces(os.path.join(case, "runs", v, "log.vpmPisoFoam"))
+            print("\n  three-point faces: " + ", ".join(f"{v} {a} of {b}" for v, (a, b) in counts.items()))
+            self.assertEqual(counts["vpm-tri"][0], counts["vpm-tri"][1])
+            self.assertGreater(counts["vpm-quad"][0], 0)
+            self.assertGreater(counts["vpm-graded"][0], 0)
+            self.assertLess(counts["vpm-graded"][0], counts["vpm-graded"][1])
+
+
 if __name__ == "__main__":
     unittest.main()

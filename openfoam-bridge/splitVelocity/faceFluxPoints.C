@@ -15,13 +15,17 @@ const double gaussWeights[3] = {5.0/18.0, 8.0/18.0, 5.0/18.0};
 
 // * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
 
-void Foam::faceFluxPoints::appendCentre(const label facei)
+void Foam::faceFluxPoints::appendCentre
+(
+    const label facei,
+    DynamicList<point>& points
+) const
 {
-    points_.append(mesh_.faceCentres()[facei]);
+    points.append(mesh_.faceCentres()[facei]);
 }
 
 
-void Foam::faceFluxPoints::appendGauss(const label facei)
+void Foam::faceFluxPoints::appendGauss(const label facei, DynamicList<point>& points)
 {
     // The face's edge in the x-y plane: its two points farthest apart in x-y (a side
     // face of a one-cell-thick mesh spans z between the same two x-y points)
@@ -48,7 +52,7 @@ void Foam::faceFluxPoints::appendGauss(const label facei)
     {
         point q = P[a] + gaussNodes[k]*(P[b] - P[a]);
         q.z() = z;
-        points_.append(q);
+        points.append(q);
     }
     ++nGauss_;
 }
@@ -80,11 +84,13 @@ Foam::faceFluxPoints::faceFluxPoints
 {
     const boolList& internal = lattice.latticeFaces();
     const List<boolList>& processor = lattice.patchLatticeFaces();
+    // (DynamicLists: a List appended to point by point would be copied at every point)
     DynamicList<label> first(mesh_.nFaces() + 1);
+    DynamicList<point> points(3*mesh_.nFaces());
     for (label facei = 0; facei < mesh_.nInternalFaces(); ++facei)
     {
-        first.append(points_.size());
-        internal[facei] ? appendCentre(facei) : appendGauss(facei);
+        first.append(points.size());
+        internal[facei] ? appendCentre(facei, points) : appendGauss(facei, points);
     }
     forAll(mesh_.boundary(), patchi)
     {
@@ -94,16 +100,19 @@ Foam::faceFluxPoints::faceFluxPoints
         const vectorField d(fp.Cf() - fp.Cn());
         forAll(fp, i)
         {
-            first.append(points_.size());
+            first.append(points.size());
             const bool midpoint =
                 fp.coupled()
               ? (i < on.size() && on[i])
               : onHalfLattice(n[i], d[i], fp.magSf()[i], mesh_.V()[fp.faceCells()[i]]);
-            midpoint ? appendCentre(fp.start() + i) : appendGauss(fp.start() + i);
+            midpoint
+              ? appendCentre(fp.start() + i, points)
+              : appendGauss(fp.start() + i, points);
         }
     }
-    first.append(points_.size());
+    first.append(points.size());
     first_.transfer(first);
+    points_.transfer(points);
 
     // Both sides of a processor face take the same rule (the lattice test is the
     // same face seen from either side); said once for the whole mesh

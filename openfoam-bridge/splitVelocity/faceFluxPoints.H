@@ -60,8 +60,8 @@ class faceFluxPoints
 
     // Private Member Functions
 
-        void appendCentre(label facei);
-        void appendGauss(label facei);
+        void appendCentre(label facei, DynamicList<point>& points) const;
+        void appendGauss(label facei, DynamicList<point>& points);
 
         //- A boundary face's half of the lattice test: unit normal n, d from the
         //  cell centre to the face centre, the cell's volume V
