@@ -173,19 +173,20 @@ class MeshRobustnessScene(unittest.TestCase):
                 if os.path.exists(os.path.join(case, f)):
                     os.remove(os.path.join(case, f))
             args = []
-            for v in ("stock-tri", "vpm-tri", "vpm-quad", "vpm-graded"):
+            for v in ("stock-tri", "vpm-tri", "vpm-quad", "vpm-graded", "vpm-poly"):
                 args += ["--only", v]
             ofcase.run(case, "./Allrun", *args, "--end-time", "0.2", log="Allrun", timeout=600)
             with open(os.path.join(case, "results.csv")) as f:
                 rows = f.read().splitlines()[1:]
             variants = {r.split(",")[0] for r in rows}
-            self.assertEqual(variants, {"stock-tri", "vpm-tri", "vpm-quad", "vpm-graded"})
+            self.assertEqual(variants, {"stock-tri", "vpm-tri", "vpm-quad", "vpm-graded", "vpm-poly"})
             counts = {}
-            for v in ("vpm-tri", "vpm-quad", "vpm-graded"):
+            for v in ("vpm-tri", "vpm-quad", "vpm-graded", "vpm-poly"):
                 counts[v] = gauss_faces(os.path.join(case, "runs", v, "log.vpmPisoFoam"))
             print("\n  three-point faces: " + ", ".join(f"{v} {a} of {b}" for v, (a, b) in counts.items()))
             self.assertEqual(counts["vpm-tri"][0], counts["vpm-tri"][1])
             self.assertGreater(counts["vpm-quad"][0], 0)
+            self.assertGreater(counts["vpm-poly"][0], 0)
             self.assertGreater(counts["vpm-graded"][0], 0)
             self.assertLess(counts["vpm-graded"][0], counts["vpm-graded"][1])
 
