@@ -497,7 +497,7 @@ FIGURES = [
     fig("cases/naca0021-seeding/README.md", "in one run of Allrun*: {v}×", NACA,
         lambda: col(NACA, "speedup_vs_fine", variant="vpm-coarse"),
         variants=["vpm-coarse", "stock-fine"], ratio=True),
-    fig("cases/naca0021-seeding/README.md", "4.14× ({v} s\nagainst", NACA,
+    fig("cases/naca0021-seeding/README.md", "5.19× ({v} s\nagainst", NACA,
         lambda: col(NACA, "wall_s", variant="vpm-coarse"), variants=["vpm-coarse", "stock-fine"], ratio=True),
     fig("cases/naca0021-seeding/README.md", "against {v} s), met", NACA,
         lambda: col(NACA, "wall_s", variant="stock-fine"), variants=["vpm-coarse", "stock-fine"], ratio=True),

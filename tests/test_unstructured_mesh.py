@@ -187,8 +187,9 @@ class MeshRobustnessScene(unittest.TestCase):
             self.assertEqual(counts["vpm-tri"][0], counts["vpm-tri"][1])
             self.assertGreater(counts["vpm-quad"][0], 0)
             self.assertGreater(counts["vpm-poly"][0], 0)
-            # every graded cell has faces along y whose cells differ by 3.7%
-            self.assertEqual(counts["vpm-graded"][0], counts["vpm-graded"][1])
+            # its faces along y (neighbours 3.7% apart) off the lattice, along x (0.7%) on it
+            self.assertGreater(counts["vpm-graded"][0], 0)
+            self.assertLess(counts["vpm-graded"][0], counts["vpm-graded"][1])
 
 
 if __name__ == "__main__":

@@ -84,12 +84,13 @@ Foam::faceFluxPoints::faceFluxPoints
 {
     const boolList& internal = lattice.latticeFaces();
     const List<boolList>& processor = lattice.patchLatticeFaces();
-
-    // Each face's own test: lattice (internal, processor) or half-lattice (boundary)
-    boolList faceOn(mesh_.nFaces(), false);
+    // (DynamicLists: a List appended to point by point would be copied at every point)
+    DynamicList<label> first(mesh_.nFaces() + 1);
+    DynamicList<point> points(3*mesh_.nFaces());
     for (label facei = 0; facei < mesh_.nInternalFaces(); ++facei)
     {
-        faceOn[facei] = internal[facei];
+        first.append(points.size());
+        internal[facei] ? appendCentre(facei, points) : appendGauss(facei, points);
     }
     forAll(mesh_.boundary(), patchi)
     {
@@ -99,70 +100,11 @@ Foam::faceFluxPoints::faceFluxPoints
         const vectorField d(fp.Cf() - fp.Cn());
         forAll(fp, i)
         {
-            faceOn[fp.start() + i] =
+            first.append(points.size());
+            const bool midpoint =
                 fp.coupled()
               ? (i < on.size() && on[i])
               : onHalfLattice(n[i], d[i], fp.magSf()[i], mesh_.V()[fp.faceCells()[i]]);
-        }
-    }
-
-    // A cell keeps the face centres only if all its faces pass: the midpoint rule's
-    // errors cancel between opposite faces of a lattice cell, not between a face
-    // centre and Gauss points (on gmsh's quads, regular patches meet irregular ones;
-    // with the face test alone the cells along their seams carried half of each)
-    scalarField allOn(mesh_.nCells(), 1);
-    const labelUList& own = mesh_.faceOwner();
-    const labelUList& nei = mesh_.faceNeighbour();
-    for (label facei = 0; facei < mesh_.nInternalFaces(); ++facei)
-    {
-        if (!faceOn[facei])
-        {
-            allOn[own[facei]] = 0;
-            allOn[nei[facei]] = 0;
-        }
-    }
-    forAll(mesh_.boundary(), patchi)
-    {
-        const fvPatch& fp = mesh_.boundary()[patchi];
-        forAll(fp, i)
-        {
-            if (!faceOn[fp.start() + i])
-            {
-                allOn[fp.faceCells()[i]] = 0;
-            }
-        }
-    }
-    // The neighbour rank's cells across processor faces
-    volScalarField cellOn
-    (
-        IOobject("vpmFaceFluxLatticeCell", mesh_.time().timeName(), mesh_),
-        mesh_,
-        dimensionedScalar(dimless, Zero)
-    );
-    cellOn.primitiveFieldRef() = allOn;
-    cellOn.correctBoundaryConditions();
-
-    // (DynamicLists: a List appended to point by point would be copied at every point)
-    DynamicList<label> first(mesh_.nFaces() + 1);
-    DynamicList<point> points(3*mesh_.nFaces());
-    for (label facei = 0; facei < mesh_.nInternalFaces(); ++facei)
-    {
-        first.append(points.size());
-        faceOn[facei] && allOn[own[facei]] > 0.5 && allOn[nei[facei]] > 0.5
-          ? appendCentre(facei, points)
-          : appendGauss(facei, points);
-    }
-    forAll(mesh_.boundary(), patchi)
-    {
-        const fvPatch& fp = mesh_.boundary()[patchi];
-        const scalarField& neiOn = cellOn.boundaryField()[patchi];
-        forAll(fp, i)
-        {
-            first.append(points.size());
-            const bool midpoint =
-                faceOn[fp.start() + i]
-             && allOn[fp.faceCells()[i]] > 0.5
-             && (!fp.coupled() || neiOn[i] > 0.5);
             midpoint
               ? appendCentre(fp.start() + i, points)
               : appendGauss(fp.start() + i, points);
