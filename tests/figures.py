@@ -697,6 +697,15 @@ VORT = ["stock-coarse", "stock-medium", "stock-coarseup", "vpm-coarse", "vpm-coa
 NACA_ROWS = NACA_VARIANTS
 
 
+MR = "cases/mesh-robustness/results.csv"
+MR_ROWS = [f"{k}-{m}" for m in ("tri", "quad", "graded", "poly") for k in ("stock", "vpm")]
+
+
+def mr(i, column):
+    """The mesh-robustness scene's value at its last time (t = 5)."""
+    return [col(MR, column, variant=MR_ROWS[i], t=5)]
+
+
 def naca(column):
     return lambda i: [col(NACA, column, variant=NACA_ROWS[i])]
 
@@ -706,6 +715,14 @@ def naca_coupled(get):
 
 
 TABLES = [
+    table("cases/mesh-robustness/README.md",
+          "| variant | mesh | cells | wall (s) | t | L2 | peak | centre err | max ω̃ / peak | bars |",
+          MR, MR_ROWS,
+          [lambda i: None, lambda i: mr(i, "cells"), lambda i: mr(i, "wall_s"), lambda i: mr(i, "t"),
+           lambda i: mr(i, "l2_error"), lambda i: mr(i, "peak_ratio"), lambda i: mr(i, "centre_error"),
+           lambda i: ([colmax(MR, "wtilde_ratio", variant=MR_ROWS[i])] if MR_ROWS[i].startswith("vpm") else []),
+           lambda i: None],
+          variants=MR_ROWS),
     table("cases/naca0021-seeding/README.md",
           "| variant | cells | Δt (s) | wall (s) | peak 3c at the cell centres (1/s) | / stock fine | peak 3c with the particle centres (1/s) | / stock fine's at its cells | speed-up vs stock fine | circulation change through seeding (t 1.5–2.25 s) | particles |",
           NACA, NACA_ROWS,
