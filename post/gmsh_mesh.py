@@ -78,13 +78,14 @@ def set_patch_types(case):
         f.write(text)
 
 
-def make_case_mesh(case, size, kind="tri"):
-    """CASE/constant/polyMesh from gmsh (gmshToFoam must be on PATH); returns the .msh path."""
+def make_case_mesh(case, size, kind="tri", env=None):
+    """CASE/constant/polyMesh from gmsh (gmshToFoam must be on PATH, in env if given: the
+    OpenFOAM environment); returns the .msh path."""
     msh = os.path.join(case, f"channel-{kind}.msh")
     write_msh(msh, size, kind)
     with open(os.path.join(case, "log.gmshToFoam"), "w") as log:
         subprocess.run(["gmshToFoam", "-case", case, msh], stdout=log, stderr=subprocess.STDOUT,
-                       check=True)
+                       check=True, env=env)
     set_patch_types(case)
     return msh
 

@@ -62,7 +62,7 @@ GAUSS_FACES = re.compile(r"face flux by 3-point Gauss on (\d+) of (\d+) faces")
 def triangle_case(dst):
     case = ofcase.copy_case(CONVECTED, dst)
     os.rename(os.path.join(case, "0.orig"), os.path.join(case, "0"))
-    gmsh_mesh.make_case_mesh(case, SIZE, "tri")
+    gmsh_mesh.make_case_mesh(case, SIZE, "tri", env=ofcase.of_env())
     ofcase.run(case, "postProcess", "-func", "writeCellCentres", "-time", "0")
     return case
 
